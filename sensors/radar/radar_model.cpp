@@ -1,7 +1,10 @@
 #include "sensors/radar/radar_model.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -45,41 +48,53 @@ double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; 
 
 enum Purpose : std::uint64_t { kJitter = 1, kRowJitter, kSpeckle, kStreak, kRings, kRingOn };
 
-// log2 by exponent + a 1024-entry mantissa table (0.002 dB error; bytes are 0.5 dB).
-struct Log2Table {
-  float t[1024];
-  Log2Table() {
-    for (int m = 0; m < 1024; ++m) t[m] = static_cast<float>(std::log2(1.0 + (m + 0.5) / 1024.0));
-  }
-  float operator()(float x) const {
-    std::uint32_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return static_cast<float>(static_cast<int>(b >> 23) - 127) + t[(b >> 13) & 1023u];
-  }
-};
-const Log2Table kLog2;
+// log2 of a positive float without a table (so the receiver loop vectorises): exponent plus the
+// degree-4 Chebyshev interpolant of log2(m), m in [1, 2), in t = m - 1.5 (max error 1.2e-4 in
+// log2, 0.0004 dB; bytes are 0.5 dB). Zero and denormals come out below -126: byte 0.
+inline float fastLog2(float x) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
+  const float e = static_cast<float>(static_cast<std::int32_t>(bits >> 23) - 127);
+  const float t = std::bit_cast<float>((bits & 0x007FFFFFu) | 0x3F800000u) - 1.5f;
+  return e + ((((-0.0784406762f * t + 0.155388125f) * t - 0.320139477f) * t + 0.960973987f) * t +
+              0.584962501f);
+}
+
+// CPU time of the calling thread (s): diagnostics that a loaded machine does not inflate.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Two-way Gaussian main lobe with the given -3 dB width.
 double gaussianGain(double offset_rad, double width_rad) {
   return std::exp(-4.0 * std::numbers::ln2 * offset_rad * offset_rad / (width_rad * width_rad));
 }
 
+// Runs body(i, scratch) for i in [0, n) on `threads` threads (the caller included); returns the
+// CPU time the workers spent (s).
 template <class Body>
-void parallelFor(int n, int threads, const Body& body) {
+double parallelFor(int n, int threads, const Body& body) {
   constexpr int kChunk = 4;
   std::atomic<int> next{0};
-  auto worker = [&] {
+  std::vector<double> cpu(static_cast<std::size_t>(std::max(1, threads)), 0.0);
+  auto worker = [&](std::size_t w) {
+    const double c0 = threadCpuSeconds();
     auto scratch = body.makeScratch();
     for (;;) {
       const int i0 = next.fetch_add(kChunk);
       if (i0 >= n) break;
       for (int i = i0; i < std::min(n, i0 + kChunk); ++i) body(i, scratch);
     }
+    cpu[w] = threadCpuSeconds() - c0;
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  worker();
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker, t);
+  worker(0);
   for (auto& t : pool) t.join();
+  double total = 0.0;
+  for (double v : cpu) total += v;
+  return total;
 }
 
 }  // namespace
@@ -438,7 +453,7 @@ RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power)
   return d;
 }
 
-void RadarModel::renderAzimuth(int k, std::int64_t scan_index, std::vector<std::uint64_t>& work,
+void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch,
                                RadarScan& out) const {
   // Range profile in exact integer arithmetic (fixed point, kPowerScale units per byte-0 power):
   // D holds the derivative of the density (each footprint box adds +h at its start, -h at its
@@ -451,16 +466,18 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, std::vector<std::
   const int n_az = c.num_azimuths;
   const int pad = kPad;
   const int size = bins_ + 2 * pad;
-  work.assign(static_cast<std::size_t>(size), 0);
-  std::uint64_t* D = work.data();
+  scratch.profile.assign(static_cast<std::size_t>(size), 0);
+  scratch.power.resize(static_cast<std::size_t>(bins_));
+  std::uint64_t* D = scratch.profile.data();
+  // Signed conversions (every value is below 2^63): SSE2 has no unsigned double -> int64.
   auto splat = [D](const Deposit& d, double gain) {
-    const std::uint64_t h = static_cast<std::uint64_t>(d.power_per_bin * gain + 0.5);
-    const std::uint64_t a = static_cast<std::uint64_t>(static_cast<double>(h) * d.w0 + 0.5);
-    const std::uint64_t b = static_cast<std::uint64_t>(static_cast<double>(h) * d.w1 + 0.5);
-    D[d.i0] += a;
-    D[d.i0 + 1] += h - a;
-    D[d.i1] -= b;
-    D[d.i1 + 1] -= h - b;
+    const std::int64_t h = static_cast<std::int64_t>(d.power_per_bin * gain + 0.5);
+    const std::int64_t a = static_cast<std::int64_t>(static_cast<double>(h) * d.w0 + 0.5);
+    const std::int64_t b = static_cast<std::int64_t>(static_cast<double>(h) * d.w1 + 0.5);
+    D[d.i0] += static_cast<std::uint64_t>(a);
+    D[d.i0 + 1] += static_cast<std::uint64_t>(h - a);
+    D[d.i1] -= static_cast<std::uint64_t>(b);
+    D[d.i1 + 1] -= static_cast<std::uint64_t>(h - b);
   };
   // Main lobe: fans of azimuths k-2..k+2 weighted by the two-way horizontal pattern.
   for (int dk = -kBeamSpan; dk <= kBeamSpan; ++dk) {
@@ -509,29 +526,30 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, std::vector<std::
         hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
     spk = speckle_counts_.data() + off;
   }
-  // Locals with __restrict: the byte stores would otherwise force reloads of every member.
-  std::uint8_t* __restrict row = out.row(k);
+  // Two passes over the bins. First, in scalar code (int64 -> float has no SSE2 form), the
+  // point-spread second difference, then background and streak added in linear power.
+  // Locals with __restrict: the stores would otherwise force reloads of every member.
+  float* __restrict power = scratch.power.data();
   const std::uint64_t* __restrict S = D + pad;
   const float* __restrict leak = leak_.data();
   const float* __restrict floor_level = floor_.data();
-  const float* __restrict speckle = spk;
-  const float* __restrict log_table = kLog2.t;
   const int n_bins = bins_, lead = 2 * h, lag = 2 * h + 2;
   for (int b = 0; b < n_bins; ++b) {
     const std::uint64_t y = S[b + lead] - 2 * S[b - 1] + S[b - lag];
-    // y >= 0 exactly, so p >= 0: no clamp before the log.
-    const float p = static_cast<float>(static_cast<std::int64_t>(y)) * inv_scale + leak[b] +
-                    floor_level[b] * streak_gain;
-    std::uint32_t bits;
-    std::memcpy(&bits, &p, sizeof bits);
-    const float log2p =
-        static_cast<float>(static_cast<int>(bits >> 23) - 127) + log_table[(bits >> 13) & 1023u];
-    // Rounded in integers (offset keeps truncation a floor) and clamped without branches: the
-    // speckled levels would make float compare-branches mispredict half of the time.
-    int counts = static_cast<int>(log2p * to_counts + speckle[b] + (0.5f + 2048.0f)) - 2048;
-    counts = counts < 0 ? 0 : counts;
-    counts = counts > 255 ? 255 : counts;
-    row[b] = static_cast<std::uint8_t>(counts);
+    // y >= 0 exactly, so the power is >= 0: no clamp before the log.
+    power[b] = static_cast<float>(static_cast<std::int64_t>(y)) * inv_scale + leak[b] +
+               floor_level[b] * streak_gain;
+  }
+  // Second, vectorised: log compression, speckle (in counts), rounding and 8-bit saturation,
+  // clamped in float before the conversion (a float compare-branch on speckled levels would
+  // mispredict half of the time).
+  std::uint8_t* __restrict row = out.row(k);
+  const float* __restrict speckle = spk;
+  for (int b = 0; b < n_bins; ++b) {
+    float v = fastLog2(power[b]) * to_counts + speckle[b] + 0.5f;
+    v = v < 0.0f ? 0.0f : v;
+    v = v > 255.5f ? 255.5f : v;
+    row[b] = static_cast<std::uint8_t>(static_cast<int>(v));
   }
 }
 
@@ -594,23 +612,25 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     }
   };
   const auto t0 = std::chrono::steady_clock::now();
-  parallelFor(n_cast, c.threads, CastBody{this, scan_index});
+  const double cast_cpu = parallelFor(n_cast, c.threads, CastBody{this, scan_index});
   const auto t1 = std::chrono::steady_clock::now();
   struct RenderBody {
     const RadarModel* self;
     std::int64_t scan_index;
     RadarScan* out;
-    std::vector<std::uint64_t> makeScratch() const { return {}; }
-    void operator()(int k, std::vector<std::uint64_t>& work) const {
-      self->renderAzimuth(k, scan_index, work, *out);
+    RenderScratch makeScratch() const { return {}; }
+    void operator()(int k, RenderScratch& scratch) const {
+      self->renderAzimuth(k, scan_index, scratch, *out);
     }
   };
-  parallelFor(n_az, c.threads, RenderBody{this, scan_index, &out});
+  const double render_cpu = parallelFor(n_az, c.threads, RenderBody{this, scan_index, &out});
   const auto t2 = std::chrono::steady_clock::now();
 
   stats_ = {};
   stats_.cast_wall_s = std::chrono::duration<double>(t1 - t0).count();
   stats_.render_wall_s = std::chrono::duration<double>(t2 - t1).count();
+  stats_.cast_cpu_s = cast_cpu;
+  stats_.render_cpu_s = render_cpu;
   for (int slot = 0; slot < n_cast; ++slot) {
     stats_.rays += ray_counts_[slot];
     stats_.surfaces += surface_counts_[slot];

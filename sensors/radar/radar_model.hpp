@@ -157,6 +157,8 @@ struct RadarScanStats {
   std::uint64_t surfaces = 0;  ///< Surfaces that deposited power.
   double cast_wall_s = 0.0;    ///< Wall time of the ray-casting phase (diagnostic only).
   double render_wall_s = 0.0;  ///< Wall time of the range/receiver phase (diagnostic only).
+  double cast_cpu_s = 0.0;     ///< CPU time of the ray-casting phase, all workers (diagnostic).
+  double render_cpu_s = 0.0;   ///< CPU time of the range/receiver phase, all workers (diagnostic).
 };
 
 class RadarModel {
@@ -215,7 +217,11 @@ class RadarModel {
   void castAzimuth(int slot, std::int64_t scan_index, std::vector<PathHit>& path);
   void addMultipath(const Ray& ray, double r, double power, double len, double v_radial,
                     std::vector<Deposit>& out) const;
-  void renderAzimuth(int k, std::int64_t scan_index, std::vector<std::uint64_t>& work,
+  struct RenderScratch {
+    std::vector<std::uint64_t> profile;  // padded range profile (fixed point)
+    std::vector<float> power;            // linear power per bin before the receiver's log
+  };
+  void renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch,
                      RadarScan& out) const;
   void buildTables();
 

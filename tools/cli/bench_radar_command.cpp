@@ -88,7 +88,7 @@ class BenchRadarCommand : public Command {
     sensors::RadarModel model(config, scene, world, 1);
     model.scan(truth, Time{}, -1);  // warm-up (page in the speckle table, grow buffers)
     std::uint64_t rays = 0;
-    double cast_s = 0.0, render_s = 0.0;
+    double cast_s = 0.0, render_s = 0.0, cast_cpu_s = 0.0, render_cpu_s = 0.0;
     const double c0 = processCpuS();
     const auto t0 = Clock::now();
     for (int i = 0; i < scans_; ++i) {
@@ -96,6 +96,8 @@ class BenchRadarCommand : public Command {
       rays += model.lastStats().rays;
       cast_s += model.lastStats().cast_wall_s;
       render_s += model.lastStats().render_wall_s;
+      cast_cpu_s += model.lastStats().cast_cpu_s;
+      render_cpu_s += model.lastStats().render_cpu_s;
     }
     const double model_s = seconds(Clock::now() - t0);
     const double model_cpu_s = processCpuS() - c0;
@@ -143,6 +145,8 @@ class BenchRadarCommand : public Command {
                           {"raw_ms_per_scan", 1e3 * raw_s / scans_},
                           {"cast_phase_ms_per_scan", 1e3 * cast_s / scans_},
                           {"render_phase_ms_per_scan", 1e3 * render_s / scans_},
+                          {"cast_phase_cpu_ms_per_scan", 1e3 * cast_cpu_s / scans_},
+                          {"render_phase_cpu_ms_per_scan", 1e3 * render_cpu_s / scans_},
                           {"model_cpu_ms_per_scan", 1e3 * model_cpu_s / scans_},
                           {"raw_cpu_ms_per_scan", 1e3 * raw_cpu_s / scans_},
                           {"overhead_ratio_cpu", model_cpu_s / raw_cpu_s}};
@@ -156,8 +160,9 @@ class BenchRadarCommand : public Command {
       std::printf(
           "overhead_ratio   %.3f  (bare rtcIntersect1 over the same rays: %.2f ms per scan)\n",
           ratio, 1e3 * raw_s / scans_);
-      std::printf("phases           cast %.2f ms, render %.2f ms per scan (wall)\n",
-                  1e3 * cast_s / scans_, 1e3 * render_s / scans_);
+      std::printf("phases           cast %.2f ms, render %.2f ms per scan (wall); cpu %.2f ms, %.2f ms\n",
+                  1e3 * cast_s / scans_, 1e3 * render_s / scans_, 1e3 * cast_cpu_s / scans_,
+                  1e3 * render_cpu_s / scans_);
       std::printf(
           "cpu time         model %.2f ms, bare %.2f ms per scan: ratio %.3f (robust to a loaded "
           "machine)\n",
