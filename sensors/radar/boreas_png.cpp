@@ -67,7 +67,7 @@ void writeBoreasPng(const std::filesystem::path& path, const RadarScan& scan) {
     row[10] = scan.valid[a];
     std::memcpy(row + kBoreasHeaderBytes, scan.row(a), static_cast<std::size_t>(scan.num_bins));
   }
-  writePngAtomically(path, image);
+  writeNoisyGray8PngAtomically(path, image);
 }
 
 RadarScan readBoreasPng(const std::filesystem::path& path, const BoreasFormat& format) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
+#include <zlib.h>
 
 #include "autonomy/common/config_error.hpp"
 
@@ -117,24 +118,17 @@ cv::Mat readGray8Png(const std::filesystem::path& path) {
   return image;
 }
 
-void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<std::uint8_t> encoded;
-  bool ok = false;
-  try {
-    // zlib level 1: on a 400 x 1723 radar scan level 6 took ~4x longer (106 ms vs 28 ms) for files
-    // only ~4% smaller, and PNG writing dominated the dataset runs.
-    ok = cv::imencode(".png", image, encoded, {cv::IMWRITE_PNG_COMPRESSION, 1});
-  } catch (const cv::Exception& e) {
-    fail(path, std::string("cannot encode PNG: ") + e.what());
-  }
-  if (!ok) fail(path, "cannot encode PNG");
+namespace {
+
+// Writes `bytes` to path.part and renames it into place.
+void writeFileAtomically(const std::filesystem::path& path, const std::uint8_t* bytes,
+                         std::size_t size) {
   std::filesystem::path tmp = path;
   tmp += ".part";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) fail(path, "cannot open for writing (does the folder exist?)");
-    out.write(reinterpret_cast<const char*>(encoded.data()),
-              static_cast<std::streamsize>(encoded.size()));
+    out.write(reinterpret_cast<const char*>(bytes), static_cast<std::streamsize>(size));
     if (!out) fail(path, "write failed (disk full?)");
   }
   std::error_code ec;
@@ -143,6 +137,87 @@ void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image)
     std::filesystem::remove(tmp, ec);
     fail(path, "cannot move the finished file into place");
   }
+}
+
+void putBigEndian32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  out.push_back(static_cast<std::uint8_t>(v >> 24));
+  out.push_back(static_cast<std::uint8_t>(v >> 16));
+  out.push_back(static_cast<std::uint8_t>(v >> 8));
+  out.push_back(static_cast<std::uint8_t>(v));
+}
+
+// Appends a chunk whose data already sits at out[start + 8 ..] (length and type are filled in).
+void closeChunk(std::vector<std::uint8_t>& out, std::size_t start, const char* type) {
+  const std::size_t length = out.size() - start - 8;
+  for (int i = 0; i < 4; ++i) {
+    out[start + i] = static_cast<std::uint8_t>(length >> (24 - 8 * i));
+    out[start + 4 + i] = static_cast<std::uint8_t>(type[i]);
+  }
+  const uLong crc = ::crc32(::crc32(0L, Z_NULL, 0), out.data() + start + 4,
+                            static_cast<uInt>(length + 4));
+  putBigEndian32(out, static_cast<std::uint32_t>(crc));
+}
+
+}  // namespace
+
+void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
+  std::vector<std::uint8_t> encoded;
+  bool ok = false;
+  try {
+    ok = cv::imencode(".png", image, encoded, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  } catch (const cv::Exception& e) {
+    fail(path, std::string("cannot encode PNG: ") + e.what());
+  }
+  if (!ok) fail(path, "cannot encode PNG");
+  writeFileAtomically(path, encoded.data(), encoded.size());
+}
+
+void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
+  if (image.type() != CV_8UC1 || image.rows <= 0 || image.cols <= 0) {
+    fail(path, "cannot encode PNG: not a non-empty 8-bit single-channel image");
+  }
+  const std::size_t width = static_cast<std::size_t>(image.cols);
+  const std::size_t rows = static_cast<std::size_t>(image.rows);
+  // Filtered scanlines: filter type 1 (Sub) on every row, the byte minus its left neighbour.
+  std::vector<std::uint8_t> filtered((width + 1) * rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint8_t* __restrict in = image.ptr<std::uint8_t>(static_cast<int>(r));
+    std::uint8_t* __restrict o = filtered.data() + r * (width + 1);
+    o[0] = 1;
+    o[1] = in[0];
+    for (std::size_t c = 1; c < width; ++c) o[c + 1] = static_cast<std::uint8_t>(in[c] - in[c - 1]);
+  }
+  std::vector<std::uint8_t> out;
+  out.reserve(filtered.size() + filtered.size() / 8 + 1024);
+  out.insert(out.end(), kPngSignature.begin(), kPngSignature.end());
+  std::size_t start = out.size();
+  out.resize(start + 8);
+  putBigEndian32(out, static_cast<std::uint32_t>(width));
+  putBigEndian32(out, static_cast<std::uint32_t>(rows));
+  for (const std::uint8_t v : {8, 0, 0, 0, 0}) out.push_back(v);  // depth 8, grey, deflate, no interlace
+  closeChunk(out, start, "IHDR");
+
+  z_stream zs{};
+  if (deflateInit2(&zs, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_HUFFMAN_ONLY) != Z_OK) {
+    fail(path, "cannot encode PNG: zlib initialisation failed");
+  }
+  start = out.size();
+  const uLong bound = deflateBound(&zs, static_cast<uLong>(filtered.size()));
+  out.resize(start + 8 + bound);
+  zs.next_in = filtered.data();
+  zs.avail_in = static_cast<uInt>(filtered.size());
+  zs.next_out = out.data() + start + 8;
+  zs.avail_out = static_cast<uInt>(bound);
+  const int z = deflate(&zs, Z_FINISH);
+  const std::size_t compressed = zs.total_out;
+  deflateEnd(&zs);
+  if (z != Z_STREAM_END) fail(path, "cannot encode PNG: zlib deflate failed");
+  out.resize(start + 8 + compressed);
+  closeChunk(out, start, "IDAT");
+  start = out.size();
+  out.resize(start + 8);
+  closeChunk(out, start, "IEND");
+  writeFileAtomically(path, out.data(), out.size());
 }
 
 }  // namespace rtr::sensors
