@@ -1,8 +1,9 @@
 // rtr bench radar [--json]: speed of the radar model against raw Embree on the same rays.
 //   scans_per_s     full-fidelity scans per second of wall time with --threads workers;
 //   overhead_ratio  model time / time of bare rtcIntersect1 calls over exactly the rays those
-//                   scans cast (recorded in a second, single-threaded pass: the model is
-//                   deterministic, so it casts the same rays), on the same number of threads.
+//                   scans cast (recorded beforehand by a single-threaded replica: the model is
+//                   deterministic, so it casts the same rays), on the same number of threads;
+//                   model scans and bare casts alternate in blocks of 4 scans.
 // Both are measured in the same run (DESIGN.md §6: ratios, not absolute timings, in checks).
 #include <nlohmann/json.hpp>
 
@@ -85,47 +86,60 @@ class BenchRadarCommand : public Command {
                      world.terrain.height(start.translation().x(), start.translation().y()) + 0.3)),
         twist);
 
-    sensors::RadarModel model(config, scene, world, 1);
-    model.scan(truth, Time{}, -1);  // warm-up (page in the speckle table, grow buffers)
-    std::uint64_t rays = 0;
-    double cast_s = 0.0, render_s = 0.0, cast_cpu_s = 0.0, render_cpu_s = 0.0;
-    const double c0 = processCpuS();
-    const auto t0 = Clock::now();
-    for (int i = 0; i < scans_; ++i) {
-      model.scan(truth, Time::fromNanos(model.scanPeriod().ns * i), i);
-      rays += model.lastStats().rays;
-      cast_s += model.lastStats().cast_wall_s;
-      render_s += model.lastStats().render_wall_s;
-      cast_cpu_s += model.lastStats().cast_cpu_s;
-      render_cpu_s += model.lastStats().render_cpu_s;
-    }
-    const double model_s = seconds(Clock::now() - t0);
-    const double model_cpu_s = processCpuS() - c0;
-
-    // The same rays, recorded, then cast bare.
+    // The rays of every timed scan, recorded first by a single-threaded replica (the model is
+    // deterministic: the replica casts exactly the rays the timed model will).
     sensors::RadarConfig single = config;
     single.threads = 1;
     RecordingCaster recorder(scene);
     sensors::RadarModel replay(single, recorder, world, 1);
-    for (int i = 0; i < scans_; ++i)
-      replay.scan(truth, Time::fromNanos(model.scanPeriod().ns * i), i);
+    const auto scanStart = [&](int i) { return Time::fromNanos(replay.scanPeriod().ns * i); };
+    std::vector<std::size_t> scan_end(scans_);
+    for (int i = 0; i < scans_; ++i) {
+      replay.scan(truth, scanStart(i), i);
+      scan_end[i] = recorder.rays().size();
+    }
     const std::vector<sensors::Ray>& recorded = recorder.rays();
+    std::vector<float> distance(recorded.size());
+
+    // Model scans and bare casts of the same rays alternate in blocks of kBlock scans, so that
+    // both see the same machine load (other processes come and go within seconds).
+    constexpr int kBlock = 4;
+    sensors::RadarModel model(config, scene, world, 1);
+    model.scan(truth, Time{}, -1);  // warm-up (page in the speckle table, grow buffers)
+    std::uint64_t rays = 0;
+    double cast_s = 0.0, render_s = 0.0, cast_cpu_s = 0.0, render_cpu_s = 0.0;
+    double model_s = 0.0, model_cpu_s = 0.0, raw_s = 0.0, raw_cpu_s = 0.0;
+    for (int i0 = 0; i0 < scans_; i0 += kBlock) {
+      const int i1 = std::min(scans_, i0 + kBlock);
+      const double c0 = processCpuS();
+      const auto t0 = Clock::now();
+      for (int i = i0; i < i1; ++i) {
+        model.scan(truth, scanStart(i), i);
+        rays += model.lastStats().rays;
+        cast_s += model.lastStats().cast_wall_s;
+        render_s += model.lastStats().render_wall_s;
+        cast_cpu_s += model.lastStats().cast_cpu_s;
+        render_cpu_s += model.lastStats().render_cpu_s;
+      }
+      model_s += seconds(Clock::now() - t0);
+      model_cpu_s += processCpuS() - c0;
+
+      const std::size_t r0 = i0 > 0 ? scan_end[i0 - 1] : 0, r1 = scan_end[i1 - 1];
+      const double c1 = processCpuS();
+      const auto t1 = Clock::now();
+      std::vector<std::thread> pool;
+      const std::size_t chunk = (r1 - r0 + threads_ - 1) / threads_;
+      for (int t = 0; t < threads_; ++t) {
+        const std::size_t a = std::min(r1, r0 + t * chunk), b = std::min(r1, a + chunk);
+        pool.emplace_back(
+            [&, a, b] { scene.intersectRaw(recorded.data() + a, b - a, distance.data() + a); });
+      }
+      for (auto& th : pool) th.join();
+      raw_s += seconds(Clock::now() - t1);
+      raw_cpu_s += processCpuS() - c1;
+    }
     if (recorded.size() != rays)
       throw CommandFailure("bench radar: recorded ray count differs from the model's");
-    std::vector<float> distance(recorded.size());
-    const double c1 = processCpuS();
-    const auto t1 = Clock::now();
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (recorded.size() + threads_ - 1) / threads_;
-    for (int t = 0; t < threads_; ++t) {
-      const std::size_t a = std::min(recorded.size(), t * chunk),
-                        b = std::min(recorded.size(), a + chunk);
-      pool.emplace_back(
-          [&, a, b] { scene.intersectRaw(recorded.data() + a, b - a, distance.data() + a); });
-    }
-    for (auto& th : pool) th.join();
-    const double raw_s = seconds(Clock::now() - t1);
-    const double raw_cpu_s = processCpuS() - c1;
 
     const double scans_per_s = scans_ / model_s;
     const double ratio = model_s / raw_s;
