@@ -2,8 +2,10 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,31 +17,49 @@ namespace rtr::sensors {
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  int terrain_cells_x = 0;                            // nx - 1
-  std::vector<worlds::MaterialId> terrain_materials;  // per cell (i + (nx-1) j)
-  std::vector<worlds::MaterialId> mesh_materials;     // per merged mesh triangle
-  unsigned terrain_geom = RTC_INVALID_GEOMETRY_ID;
-  unsigned mesh_geom = RTC_INVALID_GEOMETRY_ID;
+  // One Embree geometry per (terrain or meshes, material): the hit's geomID gives its material
+  // through this small table, with no per-triangle lookup (that lookup missed the cache on
+  // almost every hit of a million-triangle world: about 30% of the cost of a hit beyond
+  // rtcIntersect1 itself).
+  std::vector<worlds::MaterialId> geometry_material;  // [geomID]
+  // Vertex buffers shared by the geometries of one source (padded: Embree reads 16 bytes).
+  std::vector<float> terrain_vertices, mesh_vertices;
   std::size_t triangles = 0;
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
+
+  // Attaches the triangles `idx` (3 vertex indices each) over the shared `vertices`.
+  void attach(const std::vector<float>& vertices, const std::vector<unsigned>& idx,
+              worlds::MaterialId material) {
+    if (idx.empty()) return;
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices.data(), 0,
+                               3 * sizeof(float), (vertices.size() - 1) / 3);
+    const std::size_t nt = idx.size() / 3;
+    auto* out = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+    std::copy(idx.begin(), idx.end(), out);
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    if (geometry_material.size() <= id) geometry_material.resize(id + 1, 0);
+    geometry_material[id] = material;
+    triangles += nt;
+  }
 };
 
 namespace {
 
-void addTerrain(RTCDevice device, RTCScene scene, const worlds::Heightfield& hf,
-                std::vector<worlds::MaterialId>& cell_materials, unsigned& geom_id,
-                std::size_t& triangles) {
+void addTerrain(EmbreeScene::Impl& impl, const worlds::Heightfield& hf) {
   if (hf.nx < 2 || hf.ny < 2) return;
   checkConfig(hf.heights.size() == static_cast<std::size_t>(hf.nx) * hf.ny, "terrain.heights",
               "size must be nx * ny");
-  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   const std::size_t nv = static_cast<std::size_t>(hf.nx) * hf.ny;
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  std::vector<float>& v = impl.terrain_vertices;
+  v.assign(3 * nv + 1, 0.0f);
   for (int j = 0; j < hf.ny; ++j) {
     for (int i = 0; i < hf.nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(hf.nx) * j;
@@ -48,74 +68,46 @@ void addTerrain(RTCDevice device, RTCScene scene, const worlds::Heightfield& hf,
       v[3 * k + 2] = hf.heights[k];
     }
   }
-  const int cx = hf.nx - 1, cy = hf.ny - 1;
-  const std::size_t nt = 2 * static_cast<std::size_t>(cx) * cy;
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
-  cell_materials.resize(static_cast<std::size_t>(cx) * cy);
+  // Cells grouped by the material of their lower-left vertex, two triangles each.
   const bool have_mat = hf.materials.size() == nv;
-  for (int j = 0; j < cy; ++j) {
-    for (int i = 0; i < cx; ++i) {
-      const std::size_t c = static_cast<std::size_t>(i) + static_cast<std::size_t>(cx) * j;
+  std::map<worlds::MaterialId, std::vector<unsigned>> by_material;
+  for (int j = 0; j + 1 < hf.ny; ++j) {
+    for (int i = 0; i + 1 < hf.nx; ++i) {
       const unsigned a = static_cast<unsigned>(i + hf.nx * j);
       const unsigned b = a + 1, d = a + static_cast<unsigned>(hf.nx), e = d + 1;
+      const worlds::MaterialId m = have_mat ? hf.materials[a] : 0;
       // Counter-clockwise seen from above: normals point up.
-      unsigned* t = idx + 6 * c;
-      t[0] = a;
-      t[1] = b;
-      t[2] = e;
-      t[3] = a;
-      t[4] = e;
-      t[5] = d;
-      cell_materials[c] =
-          have_mat ? hf.materials[static_cast<std::size_t>(i) + static_cast<std::size_t>(hf.nx) * j]
-                   : 0;
+      for (const unsigned t : {a, b, e, a, e, d}) by_material[m].push_back(t);
     }
   }
-  rtcCommitGeometry(g);
-  geom_id = rtcAttachGeometry(scene, g);
-  rtcReleaseGeometry(g);
-  triangles += nt;
+  for (const auto& [m, idx] : by_material) impl.attach(v, idx, m);
 }
 
-void addMeshes(RTCDevice device, RTCScene scene, const std::vector<worlds::Mesh>& meshes,
-               std::vector<worlds::MaterialId>& tri_materials, unsigned& geom_id,
-               std::size_t& triangles) {
-  std::size_t nv = 0, nt = 0;
+void addMeshes(EmbreeScene::Impl& impl, const std::vector<worlds::Mesh>& meshes) {
+  std::size_t nv = 0;
+  for (const auto& m : meshes) nv += m.vertices.size();
+  std::vector<float>& v = impl.mesh_vertices;
+  v.assign(3 * nv + 1, 0.0f);
+  std::map<worlds::MaterialId, std::vector<unsigned>> by_material;
+  std::size_t vo = 0;
   for (const auto& m : meshes) {
-    nv += m.vertices.size();
-    nt += m.triangles.size();
-  }
-  if (nt == 0) return;
-  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
-  tri_materials.reserve(nt);
-  std::size_t vo = 0, to = 0;
-  for (const auto& m : meshes) {
+    const std::size_t base = vo;
     for (const auto& p : m.vertices) {
       v[3 * vo + 0] = p.x();
       v[3 * vo + 1] = p.y();
       v[3 * vo + 2] = p.z();
       ++vo;
     }
-    const std::size_t base = vo - m.vertices.size();
+    std::vector<unsigned>& idx = by_material[m.material];
     for (const auto& t : m.triangles) {
       for (int c = 0; c < 3; ++c) {
         checkConfig(t[c] >= 0 && static_cast<std::size_t>(t[c]) < m.vertices.size(),
                     "meshes." + m.name + ".triangles", "vertex index out of range");
-        idx[3 * to + c] = static_cast<unsigned>(base + t[c]);
+        idx.push_back(static_cast<unsigned>(base + t[c]));
       }
-      tri_materials.push_back(m.material);
-      ++to;
     }
   }
-  rtcCommitGeometry(g);
-  geom_id = rtcAttachGeometry(scene, g);
-  rtcReleaseGeometry(g);
-  triangles += nt;
+  for (const auto& [m, idx] : by_material) impl.attach(v, idx, m);
 }
 
 void fillRay(const Ray& ray, RTCRayHit& rh) {
@@ -142,11 +134,8 @@ EmbreeScene::EmbreeScene(const worlds::WorldDescription& world) : impl_(std::mak
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: rtcNewDevice failed");
   impl_->scene = rtcNewScene(impl_->device);
-  impl_->terrain_cells_x = world.terrain.nx - 1;
-  addTerrain(impl_->device, impl_->scene, world.terrain, impl_->terrain_materials,
-             impl_->terrain_geom, impl_->triangles);
-  addMeshes(impl_->device, impl_->scene, world.meshes, impl_->mesh_materials, impl_->mesh_geom,
-            impl_->triangles);
+  addTerrain(*impl_, world.terrain);
+  addMeshes(*impl_, world.meshes);
   rtcCommitScene(impl_->scene);
   if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE) {
     throw std::runtime_error("Embree: scene build failed for world '" + world.name + "'");
@@ -173,11 +162,7 @@ RayHit EmbreeScene::intersect(const Ray& ray) const {
   n = len > 0.0f ? Eigen::Vector3f(n / len) : Eigen::Vector3f::UnitZ();
   if (n.x() * rh.ray.dir_x + n.y() * rh.ray.dir_y + n.z() * rh.ray.dir_z > 0.0f) n = -n;
   out.normal = n;
-  if (rh.hit.geomID == impl_->terrain_geom) {
-    out.material = impl_->terrain_materials[rh.hit.primID / 2];
-  } else {
-    out.material = impl_->mesh_materials[rh.hit.primID];
-  }
+  out.material = impl_->geometry_material[rh.hit.geomID];
   return out;
 }
 

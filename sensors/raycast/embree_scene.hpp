@@ -1,8 +1,10 @@
 #pragma once
 // EmbreeScene: the RayCaster of a WorldDescription, on Embree 3 (single-ray rtcIntersect1; 8-wide
-// packets were not faster on this machine, REFERENCE.md §3). Geometry 0 is the terrain heightfield
-// as two triangles per cell (material of the cell), geometry 1 all meshes merged (material per
-// triangle). Normals are geometric (flat per triangle), turned to face the ray.
+// packets were not faster on this machine, REFERENCE.md §3). The terrain heightfield is two
+// triangles per cell (material of the cell's lower-left vertex), the meshes are merged; both are
+// split into one geometry per material, so a hit's material comes from its geometry id.
+// RayHit::primitive is the triangle's index within its geometry. Normals are geometric (flat per
+// triangle), turned to face the ray.
 // Embree types stay inside embree_scene.cpp: users of this header need no Embree include path.
 #include <memory>
 
@@ -25,8 +27,9 @@ class EmbreeScene : public RayCaster {
 
   std::size_t triangleCount() const;
 
+  struct Impl;  // defined in embree_scene.cpp only
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
