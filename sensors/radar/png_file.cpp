@@ -10,6 +10,7 @@
 #include <zlib.h>
 
 #include "autonomy/common/config_error.hpp"
+#include "sensors/radar/huffman_deflate.hpp"
 
 namespace rtr::sensors {
 namespace {
@@ -197,22 +198,9 @@ void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::M
   for (const std::uint8_t v : {8, 0, 0, 0, 0}) out.push_back(v);  // depth 8, grey, deflate, no interlace
   closeChunk(out, start, "IHDR");
 
-  z_stream zs{};
-  if (deflateInit2(&zs, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_HUFFMAN_ONLY) != Z_OK) {
-    fail(path, "cannot encode PNG: zlib initialisation failed");
-  }
   start = out.size();
-  const uLong bound = deflateBound(&zs, static_cast<uLong>(filtered.size()));
-  out.resize(start + 8 + bound);
-  zs.next_in = filtered.data();
-  zs.avail_in = static_cast<uInt>(filtered.size());
-  zs.next_out = out.data() + start + 8;
-  zs.avail_out = static_cast<uInt>(bound);
-  const int z = deflate(&zs, Z_FINISH);
-  const std::size_t compressed = zs.total_out;
-  deflateEnd(&zs);
-  if (z != Z_STREAM_END) fail(path, "cannot encode PNG: zlib deflate failed");
-  out.resize(start + 8 + compressed);
+  out.resize(start + 8);
+  appendHuffmanOnlyZlib(filtered.data(), filtered.size(), out);
   closeChunk(out, start, "IDAT");
   start = out.size();
   out.resize(start + 8);

@@ -17,10 +17,10 @@ cv::Mat readGray8Png(const std::filesystem::path& path);
 void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image);
 
 /// The PNG writer for radar scans (8-bit single-channel images of speckled noise): every row with
-/// the Sub filter, deflate with Huffman coding only (no string matching: speckle has no repeats
-/// worth finding). On a 400 x 1723 simulated scan this is about 3x faster than writePngAtomically
-/// and the file about 7% smaller (392 kB against 421 kB). Any PNG reader decodes it. Throws
-/// ConfigError(path, message).
+/// the Sub filter, then deflate with Huffman coding only (huffman_deflate.hpp: speckle has no
+/// repeats worth finding). On a 400 x 1723 simulated scan about 6x less CPU than
+/// writePngAtomically and the file 8% smaller (388 kB against 421 kB). Any PNG reader decodes it.
+/// Throws ConfigError(path, message).
 void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::Mat& image);
 
 }  // namespace rtr::sensors
