@@ -312,10 +312,14 @@ void RadarModel::buildTables() {
   }
 }
 
-void RadarModel::castAzimuth(int slot, std::int64_t scan_index, std::vector<PathHit>& path) {
+void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch) {
   // Slot s holds azimuth k = s - kBeamSpan: the ends of the scan also cast the first azimuths of
   // the next rotation and the last of the previous one, at their own times, so the beam sums of
   // azimuths 0 and N-1 see what a continuously spinning antenna sees.
+  // The rays of the slot are cast in batches (all primary rays, then each round of continuation
+  // rays through semi-transparent surfaces, as castThrough() continues them) through
+  // RayCaster::intersectMany, and the surfaces processed after each batch: the ray casting runs
+  // in one tight loop, not interleaved with the radar equation.
   const RadarConfig& c = config_;
   const int m = c.columns_per_azimuth;
   const int k = slot - kBeamSpan;
@@ -338,81 +342,119 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, std::vector<Path
   strong.clear();
   std::uint64_t rays = 0, surfaces = 0;
   const float strong_threshold = c.azimuth_sidelobes ? strong_threshold_ : INFINITY;
+  const ContinuationConfig& cont = c.continuation;
+  const std::vector<worlds::Material>& materials = world_.materials;
 
+  // Primary rays of every fan.
+  std::vector<CastScratch::Fan>& fans = scratch.fans;
+  fans.resize(static_cast<std::size_t>(m));
+  scratch.rays.clear();
+  scratch.context.clear();
   for (int j = 0; j < m; ++j) {
-    std::vector<Deposit>& out = columns_[static_cast<std::size_t>(slot) * m + j];
-    out.clear();
+    columns_[static_cast<std::size_t>(slot) * m + j].clear();
     const double offset = ((j + col_jitter) / m - 0.5) * azimuth_step_rad_;
     column_offsets_[static_cast<std::size_t>(slot) * m + j] = static_cast<float>(offset);
     const double psi = boresight + offset;
-    const double cp = std::cos(psi), sp = std::sin(psi);
+    CastScratch::Fan& fan = fans[j];
+    fan.cp = std::cos(psi);
+    fan.sp = std::sin(psi);
+    fan.e_az = C * Vec3(-fan.sp, fan.cp, 0.0);
     // Golden-ratio stagger: fans of one azimuth sample different elevations.
     double row_jitter = row_base + 0.6180339887498949 * j;
     row_jitter -= std::floor(row_jitter);
     const int phase = c.sampling_jitter
                           ? std::min(kRowPhases - 1, static_cast<int>(row_jitter * kRowPhases))
                           : kRowPhases;
-    const Row* fan = rows_.data() + static_cast<std::size_t>(phase) * rows_per_fan_;
+    const Row* rows = rows_.data() + static_cast<std::size_t>(phase) * rows_per_fan_;
     for (int i = 0; i < rows_per_fan_; ++i) {
-      const Row& row = fan[i];
+      const Row& row = rows[i];
       if (row.gain_x_extent < 1e-12) continue;
-      const double ce = row.cos_e, se = row.sin_e;
-      const double extent = row.extent_rad;
-      const Vec3 u_r(ce * cp, ce * sp, se);
       Ray ray;
       ray.origin = origin;
-      ray.direction = C * u_r;
+      ray.direction = C * Vec3(row.cos_e * fan.cp, row.cos_e * fan.sp, row.sin_e);
       ray.t_min = 0.05;
       ray.t_max = max_range;
-      path.clear();
-      const int n = castThrough(caster_, world_.materials, ray, c.continuation, path, &rays);
-      if (n == 0) continue;
-      const Vec3 e_az = C * Vec3(-sp, cp, 0.0);
-      const Vec3 e_el = C * Vec3(-se * cp, -se * sp, ce);
-      const double v_radial = c.doppler ? ray.direction.dot(vel) : 0.0;
-      const double base = K * row.gain_x_extent;
-      for (const PathHit& ph : path) {
-        const double r = ph.hit.distance_m;
-        const worlds::Material& mat = ph.hit.material < world_.materials.size()
-                                          ? world_.materials[ph.hit.material]
-                                          : default_material_;
-        const Vec3 n_w = ph.hit.normal.cast<double>();
-        const double cos_i = std::clamp(std::abs(n_w.dot(ray.direction)), 0.0, 1.0);
-        double sigma = mat.backscatter;
-        if (c.incidence_dependence) {
-          const double cn = incidencePower(cos_i, mat.incidence_exponent);
-          sigma *= mat.point_like ? cn : cn / std::max(cos_i, c.min_incidence_cos);
-        }
-        const double t_in = c.foliage_attenuation ? ph.transmission_in : 1.0;
-        const double rr = c.range_loss ? r : c.reference_range_m;
-        const double power = base * sigma * t_in * t_in / (rr * rr);
-        if (!(power > 0.0)) continue;
-        double len = min_len_bins;
-        if (c.range_footprint) {
-          const double cc = std::max(cos_i, c.min_incidence_cos);
-          const double dr =
-              r * (std::abs(n_w.dot(e_el)) * extent + std::abs(n_w.dot(e_az)) * col_width) / cc;
-          len = std::clamp(dr * inv_res, min_len_bins, max_len_bins);
-        }
-        // Returns 30 dB under the noise floor cannot move a byte (0.004 dB): not worth splatting.
-        if (power * peak_weight_ < cull_level_ * len) continue;
-        const double r_app = r + c.doppler_beta_s * v_radial;
-        const double bin = (r_app - c.range_offset_m) * inv_res - 0.5 * len;
-        out.push_back(makeDeposit(bin, len, power));
-        ++surfaces;
-        const float source = static_cast<float>(power * col_width);
-        if (source > strong_threshold) {
-          strong.push_back(makeDeposit(bin, len, source));
-        }
-        if (c.ground_multipath && !mat.vegetation) addMultipath(ray, r, power, len, v_radial, out);
-      }
+      scratch.rays.push_back(ray);
+      scratch.context.push_back({&row, j, 0, 1.0});
     }
+  }
+
+  while (!scratch.rays.empty()) {
+    const std::size_t n = scratch.rays.size();
+    scratch.hits.resize(n);
+    caster_.intersectMany(scratch.rays.data(), n, scratch.hits.data());
+    rays += n;
+    scratch.next_rays.clear();
+    scratch.next_context.clear();
+    for (std::size_t q = 0; q < n; ++q) {
+      const RayHit& hit = scratch.hits[q];
+      if (!hit.hit) continue;
+      const Ray& ray = scratch.rays[q];
+      const CastScratch::Context& ctx = scratch.context[q];
+      // Continuation through a semi-transparent surface (castThrough()'s rules).
+      const double t_mat = hit.material < materials.size() ? materials[hit.material].transmission
+                                                           : 0.0;
+      if (ctx.surfaces + 1 < cont.max_interactions && t_mat > 0.0) {
+        const double transmission = ctx.transmission * t_mat;
+        Ray next = ray;
+        next.t_min = hit.distance_m + cont.restart_offset_m;
+        if (transmission >= cont.min_transmission && next.t_min < next.t_max) {
+          scratch.next_rays.push_back(next);
+          scratch.next_context.push_back({ctx.row, ctx.column, ctx.surfaces + 1, transmission});
+        }
+      }
+      // The radar equation for this surface.
+      const Row& row = *ctx.row;
+      const CastScratch::Fan& fan = fans[ctx.column];
+      std::vector<Deposit>& out = columns_[static_cast<std::size_t>(slot) * m + ctx.column];
+      const double r = hit.distance_m;
+      const worlds::Material& mat =
+          hit.material < materials.size() ? materials[hit.material] : default_material_;
+      const Vec3 n_w = hit.normal.cast<double>();
+      const double cos_i = std::clamp(std::abs(n_w.dot(ray.direction)), 0.0, 1.0);
+      double sigma = mat.backscatter;
+      if (c.incidence_dependence) {
+        const double cn = incidencePower(cos_i, mat.incidence_exponent);
+        sigma *= mat.point_like ? cn : cn / std::max(cos_i, c.min_incidence_cos);
+      }
+      const double t_in = c.foliage_attenuation ? ctx.transmission : 1.0;
+      const double rr = c.range_loss ? r : c.reference_range_m;
+      const double power = K * row.gain_x_extent * sigma * t_in * t_in / (rr * rr);
+      if (!(power > 0.0)) continue;
+      double len = min_len_bins;
+      if (c.range_footprint) {
+        const double se = row.sin_e, ce = row.cos_e;
+        const Vec3 e_el = C * Vec3(-se * fan.cp, -se * fan.sp, ce);
+        const double cc = std::max(cos_i, c.min_incidence_cos);
+        const double dr = r *
+                          (std::abs(n_w.dot(e_el)) * row.extent_rad +
+                           std::abs(n_w.dot(fan.e_az)) * col_width) /
+                          cc;
+        len = std::clamp(dr * inv_res, min_len_bins, max_len_bins);
+      }
+      // Returns 30 dB under the noise floor cannot move a byte (0.004 dB): not worth splatting.
+      if (power * peak_weight_ < cull_level_ * len) continue;
+      const double v_radial = c.doppler ? ray.direction.dot(vel) : 0.0;
+      const double r_app = r + c.doppler_beta_s * v_radial;
+      const double bin = (r_app - c.range_offset_m) * inv_res - 0.5 * len;
+      out.push_back(makeDeposit(bin, len, power));
+      ++surfaces;
+      const float source = static_cast<float>(power * col_width);
+      if (source > strong_threshold) {
+        strong.push_back(makeDeposit(bin, len, source));
+      }
+      if (c.ground_multipath && !mat.vegetation) addMultipath(ray, r, power, len, v_radial, out);
+    }
+    std::swap(scratch.rays, scratch.next_rays);
+    std::swap(scratch.context, scratch.next_context);
   }
   // Keep the strongest kMaxSidelobeSources (ties broken by range: deterministic).
   if (strong.size() > kMaxSidelobeSources) {
     std::partial_sort(strong.begin(), strong.begin() + kMaxSidelobeSources, strong.end(),
                       [](const Deposit& a, const Deposit& b) {
-                        return a.power != b.power ? a.power > b.power : a.i0 < b.i0;
+                        if (a.power != b.power) return a.power > b.power;
+                        if (a.i0 != b.i0) return a.i0 < b.i0;
+                        return a.i1 < b.i1;
                       });
     strong.resize(kMaxSidelobeSources);
   }
@@ -606,9 +648,9 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   struct CastBody {
     RadarModel* self;
     std::int64_t scan_index;
-    std::vector<PathHit> makeScratch() const { return {}; }
-    void operator()(int k, std::vector<PathHit>& path) const {
-      self->castAzimuth(k, scan_index, path);
+    CastScratch makeScratch() const { return {}; }
+    void operator()(int k, CastScratch& scratch) const {
+      self->castAzimuth(k, scan_index, scratch);
     }
   };
   const auto t0 = std::chrono::steady_clock::now();

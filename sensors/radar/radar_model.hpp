@@ -214,7 +214,23 @@ class RadarModel {
   static constexpr std::size_t kMaxSidelobeSources =
       6;  // azimuth k sums the fans of k-2..k+2 (+/- 2.25 deg)
 
-  void castAzimuth(int slot, std::int64_t scan_index, std::vector<PathHit>& path);
+  struct CastScratch {
+    struct Fan {
+      double cp, sp;  // cos, sin of the fan's azimuth in the radar frame
+      Vec3 e_az;      // world direction of increasing azimuth
+    };
+    struct Context {
+      const Row* row;
+      int column;
+      int surfaces;         // surfaces met before this ray (continuation depth)
+      double transmission;  // one-way transmission in front of the ray's start
+    };
+    std::vector<Fan> fans;
+    std::vector<Ray> rays, next_rays;
+    std::vector<Context> context, next_context;
+    std::vector<RayHit> hits;
+  };
+  void castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch);
   void addMultipath(const Ray& ray, double r, double power, double len, double v_radial,
                     std::vector<Deposit>& out) const;
   struct RenderScratch {

@@ -146,14 +146,12 @@ EmbreeScene::~EmbreeScene() = default;
 
 std::size_t EmbreeScene::triangleCount() const { return impl_->triangles; }
 
-RayHit EmbreeScene::intersect(const Ray& ray) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  fillRay(ray, rh);
-  rtcIntersect1(impl_->scene, &ctx, &rh);
-  RayHit out;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
+namespace {
+
+void fillHit(const RTCRayHit& rh, const std::vector<worlds::MaterialId>& geometry_material,
+             RayHit& out) {
+  out = RayHit{};
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
   out.hit = true;
   out.distance_m = rh.ray.tfar;
   out.primitive = rh.hit.primID;
@@ -162,8 +160,31 @@ RayHit EmbreeScene::intersect(const Ray& ray) const {
   n = len > 0.0f ? Eigen::Vector3f(n / len) : Eigen::Vector3f::UnitZ();
   if (n.x() * rh.ray.dir_x + n.y() * rh.ray.dir_y + n.z() * rh.ray.dir_z > 0.0f) n = -n;
   out.normal = n;
-  out.material = impl_->geometry_material[rh.hit.geomID];
+  out.material = geometry_material[rh.hit.geomID];
+}
+
+}  // namespace
+
+RayHit EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  fillRay(ray, rh);
+  rtcIntersect1(impl_->scene, &ctx, &rh);
+  RayHit out;
+  fillHit(rh, impl_->geometry_material, out);
   return out;
+}
+
+void EmbreeScene::intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (std::size_t k = 0; k < n; ++k) {
+    RTCRayHit rh;
+    fillRay(rays[k], rh);
+    rtcIntersect1(impl_->scene, &ctx, &rh);
+    fillHit(rh, impl_->geometry_material, hits[k]);
+  }
 }
 
 void EmbreeScene::intersectRaw(const Ray* rays, std::size_t n, float* distance_out) const {

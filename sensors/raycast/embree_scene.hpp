@@ -20,6 +20,7 @@ class EmbreeScene : public RayCaster {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   RayHit intersect(const Ray& ray) const override;
+  void intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const override;
 
   /// Baseline for `rtr bench radar`: plain rtcIntersect1 over `n` rays, writing only the hit
   /// distance (inf when missed). No material or normal lookup.

@@ -16,6 +16,10 @@ void ContinuationConfig::validate() const {
               "must be in (0, 0.1) m");
 }
 
+void RayCaster::intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const {
+  for (std::size_t i = 0; i < n; ++i) hits[i] = intersect(rays[i]);
+}
+
 int castThrough(const RayCaster& caster, const std::vector<worlds::Material>& materials,
                 const Ray& ray, const ContinuationConfig& config, std::vector<PathHit>& out,
                 std::uint64_t* intersect_calls) {

@@ -34,6 +34,9 @@ class RayCaster {
   virtual ~RayCaster() = default;
   /// Closest surface along `ray` within [t_min, t_max]; hit == false when none.
   virtual RayHit intersect(const Ray& ray) const = 0;
+  /// hits[i] = intersect(rays[i]) for i < n, in that order. The default loops over intersect();
+  /// a scene may override it with a tighter loop (same results).
+  virtual void intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const;
 };
 
 /// One surface met by a ray continued through semi-transparent materials.
