@@ -12,11 +12,11 @@ namespace {
 
 constexpr int kLiterals = 257;  // bytes 0..255 and end-of-block (256)
 constexpr int kEndOfBlock = 256;
-constexpr int kMaxBits = 15;         // deflate's longest literal/length code
-constexpr int kMaxLengthBits = 7;    // ... and longest code-length code
-constexpr int kDistanceCodes = 2;    // unused, but sent (two 1-bit codes, as zlib does)
+constexpr int kMaxBits = 15;       // deflate's longest literal/length code
+constexpr int kMaxLengthBits = 7;  // ... and longest code-length code
+constexpr int kDistanceCodes = 2;  // unused, but sent (two 1-bit codes, as zlib does)
 // The order in which code-length code lengths are sent (RFC 1951 3.2.7).
-constexpr std::array<int, 19> kLengthOrder = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5,
+constexpr std::array<int, 19> kLengthOrder = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
                                               11, 4,  12, 3, 13, 2, 14, 1, 15};
 
 // LSB-first bit packing into a buffer sized in advance (no bounds checks in the loop).
@@ -183,9 +183,8 @@ std::vector<std::uint8_t> huffmanCodeLengths(const std::vector<std::uint64_t>& f
       return lengths;
     }
     // Two-queue construction over the leaves sorted by (frequency, symbol): deterministic ties.
-    std::sort(used.begin(), used.end(), [&](int a, int b) {
-      return freq[a] != freq[b] ? freq[a] < freq[b] : a < b;
-    });
+    std::sort(used.begin(), used.end(),
+              [&](int a, int b) { return freq[a] != freq[b] ? freq[a] < freq[b] : a < b; });
     const std::size_t m = used.size();
     std::vector<std::uint64_t> weight(2 * m - 1);
     std::vector<std::size_t> parent(2 * m - 1, 0);

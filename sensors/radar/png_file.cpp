@@ -1,5 +1,6 @@
 #include "sensors/radar/png_file.hpp"
 
+#include <zlib.h>
 #include <array>
 #include <cstdint>
 #include <fstream>
@@ -7,7 +8,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
-#include <zlib.h>
 
 #include "autonomy/common/config_error.hpp"
 #include "sensors/radar/huffman_deflate.hpp"
@@ -154,8 +154,8 @@ void closeChunk(std::vector<std::uint8_t>& out, std::size_t start, const char* t
     out[start + i] = static_cast<std::uint8_t>(length >> (24 - 8 * i));
     out[start + 4 + i] = static_cast<std::uint8_t>(type[i]);
   }
-  const uLong crc = ::crc32(::crc32(0L, Z_NULL, 0), out.data() + start + 4,
-                            static_cast<uInt>(length + 4));
+  const uLong crc =
+      ::crc32(::crc32(0L, Z_NULL, 0), out.data() + start + 4, static_cast<uInt>(length + 4));
   putBigEndian32(out, static_cast<std::uint32_t>(crc));
 }
 
@@ -195,7 +195,8 @@ void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::M
   out.resize(start + 8);
   putBigEndian32(out, static_cast<std::uint32_t>(width));
   putBigEndian32(out, static_cast<std::uint32_t>(rows));
-  for (const std::uint8_t v : {8, 0, 0, 0, 0}) out.push_back(v);  // depth 8, grey, deflate, no interlace
+  for (const std::uint8_t v : {8, 0, 0, 0, 0})
+    out.push_back(v);  // depth 8, grey, deflate, no interlace
   closeChunk(out, start, "IHDR");
 
   start = out.size();

@@ -11,6 +11,10 @@
 #include <numbers>
 #include <thread>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/common/random.hpp"
 
@@ -278,6 +282,21 @@ void RadarModel::buildTables() {
     if (c.leakage)
       leak_[b] = static_cast<float>(dbToLinear(c.leakage_db) * std::exp(-r / c.leakage_decay_m));
   }
+  // Receiver constants, and the compressed level (+ 0.5 for rounding) of bins holding the
+  // background alone, without and with a streak: exactly what renderAzimuth computes for them.
+  const int w = c.range_psf ? c.psf_width_bins : 1;
+  inv_scale_ = static_cast<float>(1.0 / (kPowerScale * w * w));
+  to_counts_ = static_cast<float>(10.0 * std::log10(2.0) / c.db_per_count);
+  streak_gain_ = static_cast<float>(dbToLinear(c.streak_level_db));
+  for (int s = 0; s < 2; ++s) {
+    const float g = s == 0 ? 1.0f : streak_gain_;
+    background_power_[s].assign(bins_, 0.0f);
+    background_counts_[s].assign(bins_, 0.0f);
+    for (int b = 0; b < bins_; ++b) {
+      background_power_[s][b] = leak_[b] + floor_[b] * g;
+      background_counts_[s][b] = fastLog2(background_power_[s][b]) * to_counts_ + 0.5f;
+    }
+  }
   // Speckle: complex white Gaussian noise through an amplitude kernel (two boxes), power
   // normalised to mean 1, stored as counts (fully developed speckle: exponential power).
   speckle_counts_.clear();
@@ -392,8 +411,8 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       const Ray& ray = scratch.rays[q];
       const CastScratch::Context& ctx = scratch.context[q];
       // Continuation through a semi-transparent surface (castThrough()'s rules).
-      const double t_mat = hit.material < materials.size() ? materials[hit.material].transmission
-                                                           : 0.0;
+      const double t_mat =
+          hit.material < materials.size() ? materials[hit.material].transmission : 0.0;
       if (ctx.surfaces + 1 < cont.max_interactions && t_mat > 0.0) {
         const double transmission = ctx.transmission * t_mat;
         Ray next = ray;
@@ -426,10 +445,10 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
         const double se = row.sin_e, ce = row.cos_e;
         const Vec3 e_el = C * Vec3(-se * fan.cp, -se * fan.sp, ce);
         const double cc = std::max(cos_i, c.min_incidence_cos);
-        const double dr = r *
-                          (std::abs(n_w.dot(e_el)) * row.extent_rad +
-                           std::abs(n_w.dot(fan.e_az)) * col_width) /
-                          cc;
+        const double dr =
+            r *
+            (std::abs(n_w.dot(e_el)) * row.extent_rad + std::abs(n_w.dot(fan.e_az)) * col_width) /
+            cc;
         len = std::clamp(dr * inv_res, min_len_bins, max_len_bins);
       }
       // Returns 30 dB under the noise floor cannot move a byte (0.004 dB): not worth splatting.
@@ -508,11 +527,27 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   const int n_az = c.num_azimuths;
   const int pad = kPad;
   const int size = bins_ + 2 * pad;
+  const int w = c.range_psf ? c.psf_width_bins : 1;
+  const int h = w / 2;
   scratch.profile.assign(static_cast<std::size_t>(size), 0);
   scratch.power.resize(static_cast<std::size_t>(bins_));
+  const int n_blocks = (bins_ + kBlockBins - 1) / kBlockBins;
+  scratch.covered.assign(static_cast<std::size_t>(n_blocks), 0);
   std::uint64_t* D = scratch.profile.data();
+  std::uint8_t* covered = scratch.covered.data();
+  // Output bins a deposit can reach: its density covers profile indices [i0, i1], the point
+  // spread 2h more on each side; profile index pad + b is bin b.
+  const int lo_shift = -2 * h - pad, hi_shift = 2 * h - pad, last_bin = bins_ - 1;
   // Signed conversions (every value is below 2^63): SSE2 has no unsigned double -> int64.
-  auto splat = [D](const Deposit& d, double gain) {
+  auto splat = [D, covered, lo_shift, hi_shift, last_bin](const Deposit& d, double gain) {
+    const int b0 = std::max(0, d.i0 + lo_shift), b1 = std::min(last_bin, d.i1 + hi_shift);
+    if (b0 <= b1) {
+      // Both end blocks, and the middle ones of long footprints (rare; no memset call).
+      const int q0 = b0 / kBlockBins, q1 = b1 / kBlockBins;
+      covered[q0] = 1;
+      covered[q1] = 1;
+      for (int q = q0 + 1; q < q1; ++q) reinterpret_cast<volatile std::uint8_t*>(covered)[q] = 1;
+    }
     const std::int64_t h = static_cast<std::int64_t>(d.power_per_bin * gain + 0.5);
     const std::int64_t a = static_cast<std::int64_t>(static_cast<double>(h) * d.w0 + 0.5);
     const std::int64_t b = static_cast<std::int64_t>(static_cast<double>(h) * d.w1 + 0.5);
@@ -552,15 +587,9 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
     s3 += s2;
     D[i] = s3;
   }
-  const int w = c.range_psf ? c.psf_width_bins : 1;
-  const int h = w / 2;
-  const float inv_scale = static_cast<float>(1.0 / (kPowerScale * w * w));
   // Receiver: background, streak, speckle, log compression, saturation.
-  const float streak_gain = c.streaks && unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k),
-                                                      kStreak)) < c.streak_probability
-                                ? static_cast<float>(dbToLinear(c.streak_level_db))
-                                : 1.0f;
-  const float to_counts = static_cast<float>(10.0 * std::log10(2.0) / c.db_per_count);
+  const bool streak = c.streaks && unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k),
+                                                kStreak)) < c.streak_probability;
   static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
   const float* spk = kNoSpeckle.data();
   if (!speckle_counts_.empty()) {
@@ -568,27 +597,57 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
         hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
     spk = speckle_counts_.data() + off;
   }
-  // Two passes over the bins. First, in scalar code (int64 -> float has no SSE2 form), the
-  // point-spread second difference, then background and streak added in linear power.
+  // Per block of kBlockBins bins, the compressed level before speckle (counts + 0.5, in
+  // `level`). A block no deposit reaches holds the background alone, whose level is tabulated.
+  // Elsewhere: in scalar code (int64 -> float has no SSE2 form) the point-spread second
+  // difference, plus the background (leakage + floor, raised on a streak azimuth) in linear
+  // power; then, vectorised, the log
+  // compression. Both give the same level for a bin that no deposit reaches (y = 0).
   // Locals with __restrict: the stores would otherwise force reloads of every member.
-  float* __restrict power = scratch.power.data();
+  float* __restrict level = scratch.power.data();
   const std::uint64_t* __restrict S = D + pad;
-  const float* __restrict leak = leak_.data();
-  const float* __restrict floor_level = floor_.data();
-  const int n_bins = bins_, lead = 2 * h, lag = 2 * h + 2;
-  for (int b = 0; b < n_bins; ++b) {
-    const std::uint64_t y = S[b + lead] - 2 * S[b - 1] + S[b - lag];
-    // y >= 0 exactly, so the power is >= 0: no clamp before the log.
-    power[b] = static_cast<float>(static_cast<std::int64_t>(y)) * inv_scale + leak[b] +
-               floor_level[b] * streak_gain;
+  const float* __restrict background_power = background_power_[streak ? 1 : 0].data();
+  const float* __restrict background = background_counts_[streak ? 1 : 0].data();
+  const float inv_scale = inv_scale_, to_counts = to_counts_;
+  const int lead = 2 * h, lag = 2 * h + 2;
+  for (int q = 0; q < n_blocks; ++q) {
+    const int b0 = q * kBlockBins, b1 = std::min(bins_, b0 + kBlockBins);
+    if (!covered[q]) {
+      std::memcpy(level + b0, background + b0, sizeof(float) * static_cast<std::size_t>(b1 - b0));
+      continue;
+    }
+    for (int b = b0; b < b1; ++b) {
+      const std::uint64_t y = S[b + lead] - 2 * S[b - 1] + S[b - lag];
+      // y >= 0 exactly, so the power is >= 0: no clamp before the log.
+      level[b] = static_cast<float>(static_cast<std::int64_t>(y)) * inv_scale + background_power[b];
+    }
+    for (int b = b0; b < b1; ++b) level[b] = fastLog2(level[b]) * to_counts + 0.5f;
   }
-  // Second, vectorised: log compression, speckle (in counts), rounding and 8-bit saturation,
-  // clamped in float before the conversion (a float compare-branch on speckled levels would
-  // mispredict half of the time).
+  // Speckle (in counts), rounding and 8-bit saturation over the whole row: clamped in float
+  // before the conversion (a float compare-branch on speckled levels would mispredict half of the
+  // time). SSE2 by hand for 16 bins at a time: the compiler narrows int32 -> uint8 with long
+  // shuffle sequences, not knowing the values already fit (the saturating packs are exact here).
+  // The scalar loop does the same per-bin arithmetic: the bytes do not depend on the path.
   std::uint8_t* __restrict row = out.row(k);
   const float* __restrict speckle = spk;
-  for (int b = 0; b < n_bins; ++b) {
-    float v = fastLog2(power[b]) * to_counts + speckle[b] + 0.5f;
+  const int n_bins = bins_;  // a local: the byte stores could alias the member
+  int b = 0;
+#if defined(__SSE2__)
+  const __m128 lo = _mm_setzero_ps(), hi = _mm_set1_ps(255.5f);
+  for (; b + 16 <= n_bins; b += 16) {
+    __m128i counts[4];
+    for (int t = 0; t < 4; ++t) {
+      const __m128 v =
+          _mm_add_ps(_mm_loadu_ps(level + b + 4 * t), _mm_loadu_ps(speckle + b + 4 * t));
+      counts[t] = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, lo), hi));
+    }
+    const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(counts[0], counts[1]),
+                                           _mm_packs_epi32(counts[2], counts[3]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + b), bytes);
+  }
+#endif
+  for (; b < n_bins; ++b) {
+    float v = level[b] + speckle[b];
     v = v < 0.0f ? 0.0f : v;
     v = v > 255.5f ? 255.5f : v;
     row[b] = static_cast<std::uint8_t>(static_cast<int>(v));

@@ -235,10 +235,11 @@ class RadarModel {
                     std::vector<Deposit>& out) const;
   struct RenderScratch {
     std::vector<std::uint64_t> profile;  // padded range profile (fixed point)
-    std::vector<float> power;            // linear power per bin before the receiver's log
+    std::vector<float> power;            // per bin: linear power, then its level in counts
+    std::vector<std::uint8_t> covered;   // [block]: some deposit reaches a bin of the block
   };
-  void renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch,
-                     RadarScan& out) const;
+  static constexpr int kBlockBins = 64;  // receiver blocks (bins)
+  void renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch, RadarScan& out) const;
   void buildTables();
 
   RadarConfig config_;
@@ -256,8 +257,13 @@ class RadarModel {
   std::vector<float> column_offsets_;   // [s * m + j]: fan azimuth - boresight (rad)
   std::vector<float> sidelobe_weight_;  // [|dk|]: two-way sidelobe gain * slot width
   int sidelobe_span_ = 0;
-  std::vector<float> floor_, leak_;    // per bin, linear
-  std::vector<float> speckle_counts_;  // log-domain speckle table (counts)
+  std::vector<float> floor_, leak_;          // per bin, linear
+  float inv_scale_ = 0.0f;                   // profile units -> linear power (psf normalisation)
+  float to_counts_ = 0.0f;                   // log2(power) -> counts
+  float streak_gain_ = 1.0f;                 // floor gain of a streak azimuth
+  std::vector<float> background_power_[2];   // [streak][bin]: leakage + floor (x streak gain)
+  std::vector<float> background_counts_[2];  // [streak][bin]: its level, counts + 0.5
+  std::vector<float> speckle_counts_;        // log-domain speckle table (counts)
   std::uint32_t speckle_mask_ = 0;
   float strong_threshold_ = 0.0f;  // deposits whose sidelobes may show
   double peak_weight_ = 0.0;       // max horizontal weight * psf peak

@@ -106,7 +106,7 @@ class BenchRadarCommand : public Command {
     constexpr int kBlock = 4;
     sensors::RadarModel model(config, scene, world, 1);
     model.scan(truth, Time{}, -1);  // warm-up (page in the speckle table, grow buffers)
-    std::uint64_t rays = 0;
+    std::uint64_t rays = 0, surfaces = 0;
     double cast_s = 0.0, render_s = 0.0, cast_cpu_s = 0.0, render_cpu_s = 0.0;
     double model_s = 0.0, model_cpu_s = 0.0, raw_s = 0.0, raw_cpu_s = 0.0;
     for (int i0 = 0; i0 < scans_; i0 += kBlock) {
@@ -116,6 +116,7 @@ class BenchRadarCommand : public Command {
       for (int i = i0; i < i1; ++i) {
         model.scan(truth, scanStart(i), i);
         rays += model.lastStats().rays;
+        surfaces += model.lastStats().surfaces;
         cast_s += model.lastStats().cast_wall_s;
         render_s += model.lastStats().render_wall_s;
         cast_cpu_s += model.lastStats().cast_cpu_s;
@@ -154,6 +155,7 @@ class BenchRadarCommand : public Command {
                           {"overhead_ratio", ratio},
                           {"rays_per_scan", rays_per_scan},
                           {"rays_per_azimuth", rays_per_scan / config.num_azimuths},
+                          {"surfaces_per_scan", static_cast<double>(surfaces) / scans_},
                           {"raw_mrays_per_s", static_cast<double>(rays) / raw_s * 1e-6},
                           {"model_ms_per_scan", 1e3 * model_s / scans_},
                           {"raw_ms_per_scan", 1e3 * raw_s / scans_},
@@ -174,16 +176,19 @@ class BenchRadarCommand : public Command {
       std::printf(
           "overhead_ratio   %.3f  (bare rtcIntersect1 over the same rays: %.2f ms per scan)\n",
           ratio, 1e3 * raw_s / scans_);
-      std::printf("phases           cast %.2f ms, render %.2f ms per scan (wall); cpu %.2f ms, %.2f ms\n",
-                  1e3 * cast_s / scans_, 1e3 * render_s / scans_, 1e3 * cast_cpu_s / scans_,
-                  1e3 * render_cpu_s / scans_);
+      std::printf(
+          "phases           cast %.2f ms, render %.2f ms per scan (wall); cpu %.2f ms, %.2f ms\n",
+          1e3 * cast_s / scans_, 1e3 * render_s / scans_, 1e3 * cast_cpu_s / scans_,
+          1e3 * render_cpu_s / scans_);
       std::printf(
           "cpu time         model %.2f ms, bare %.2f ms per scan: ratio %.3f (robust to a loaded "
           "machine)\n",
           1e3 * model_cpu_s / scans_, 1e3 * raw_cpu_s / scans_, model_cpu_s / raw_cpu_s);
-      std::printf("rays             %.0f per scan, %.1f per azimuth, %.2f M rays/s bare\n",
-                  rays_per_scan, rays_per_scan / config.num_azimuths,
-                  static_cast<double>(rays) / raw_s * 1e-6);
+      std::printf(
+          "rays             %.0f per scan, %.1f per azimuth, %.2f M rays/s bare; %.0f surfaces "
+          "per scan\n",
+          rays_per_scan, rays_per_scan / config.num_azimuths,
+          static_cast<double>(rays) / raw_s * 1e-6, static_cast<double>(surfaces) / scans_);
     }
     return 0;
   }
