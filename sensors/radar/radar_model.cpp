@@ -32,6 +32,7 @@ double incidencePower(double c, double n) {
   if (n == 0.0) return 1.0;
   if (n == 2.0) return c * c;
   if (n == 3.0) return c * c * c;
+  if (n == 4.0) return (c * c) * (c * c);
   if (n == 0.5) return std::sqrt(c);
   if (n == 1.5) return c * std::sqrt(c);
   return std::pow(c, n);
@@ -599,11 +600,10 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   }
   // Per block of kBlockBins bins, the compressed level before speckle (counts + 0.5, in
   // `level`). A block no deposit reaches holds the background alone, whose level is tabulated.
-  // Elsewhere: in scalar code (int64 -> float has no SSE2 form) the point-spread second
-  // difference, plus the background (leakage + floor, raised on a streak azimuth) in linear
-  // power; then, vectorised, the log
-  // compression. Both give the same level for a bin that no deposit reaches (y = 0).
-  // Locals with __restrict: the stores would otherwise force reloads of every member.
+  // Elsewhere: the point-spread second difference, plus the background (leakage + floor, raised on
+  // a streak azimuth) in linear power; then, vectorised, the log compression. Both give the same
+  // level for a bin that no deposit reaches (y = 0). Locals with __restrict: the stores would
+  // otherwise force reloads of every member.
   float* __restrict level = scratch.power.data();
   const std::uint64_t* __restrict S = D + pad;
   const float* __restrict background_power = background_power_[streak ? 1 : 0].data();
@@ -616,7 +616,33 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
       std::memcpy(level + b0, background + b0, sizeof(float) * static_cast<std::size_t>(b1 - b0));
       continue;
     }
-    for (int b = b0; b < b1; ++b) {
+    int b = b0;
+#if defined(__SSE2__)
+    // Four bins at a time: y in 64-bit lanes, to double exactly through the 2^52 trick (y < 2^52,
+    // i.e. below 128 dB at the defaults; a group with a larger y takes the scalar path), then
+    // to float: the same roundings as the scalar int64 -> float conversion.
+    const __m128i magic_bits = _mm_set1_epi64x(0x4330000000000000LL);
+    const __m128d magic = _mm_set1_pd(0x1.0p52);
+    const __m128 scale = _mm_set1_ps(inv_scale);
+    for (; b + 4 <= b1; b += 4) {
+      const auto second = [&](int i) {
+        const __m128i c2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(S + i - 1));
+        return _mm_add_epi64(
+            _mm_sub_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(S + i + lead)),
+                          _mm_add_epi64(c2, c2)),
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(S + i - lag)));
+      };
+      const __m128i ya = second(b), yb = second(b + 2);
+      const __m128i big = _mm_or_si128(_mm_srli_epi64(ya, 52), _mm_srli_epi64(yb, 52));
+      if (_mm_movemask_epi8(_mm_cmpeq_epi32(big, _mm_setzero_si128())) != 0xFFFF) break;
+      const __m128d da = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(ya, magic_bits)), magic);
+      const __m128d db = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(yb, magic_bits)), magic);
+      const __m128 f = _mm_movelh_ps(_mm_cvtpd_ps(da), _mm_cvtpd_ps(db));
+      _mm_storeu_ps(level + b,
+                    _mm_add_ps(_mm_mul_ps(f, scale), _mm_loadu_ps(background_power + b)));
+    }
+#endif
+    for (; b < b1; ++b) {
       const std::uint64_t y = S[b + lead] - 2 * S[b - 1] + S[b - lag];
       // y >= 0 exactly, so the power is >= 0: no clamp before the log.
       level[b] = static_cast<float>(static_cast<std::int64_t>(y)) * inv_scale + background_power[b];
