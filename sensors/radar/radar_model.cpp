@@ -8,8 +8,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <thread>
+#include <tuple>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -100,6 +104,61 @@ double parallelFor(int n, int threads, const Body& body) {
   double total = 0.0;
   for (double v : cpu) total += v;
   return total;
+}
+
+// The log-domain speckle table of (seed, kernel width, dB per count, size): `size` values of
+// 10 log10(|a|^2 / mean) / db_per_count, a = complex white Gaussian noise through an amplitude
+// kernel of two boxes of `width` bins. Built once per process for each key (every render worker's
+// model uses the same seed: one 4 MB table, not one each) and shared read-only.
+std::shared_ptr<const std::vector<float>> speckleTable(std::uint64_t seed, int width,
+                                                       double db_per_count, std::size_t size) {
+  struct Key {
+    std::uint64_t seed;
+    int width;
+    double db_per_count;
+    std::size_t size;
+    bool operator<(const Key& o) const {
+      return std::tie(seed, width, db_per_count, size) <
+             std::tie(o.seed, o.width, o.db_per_count, o.size);
+    }
+  };
+  static std::mutex mutex;
+  static std::map<Key, std::weak_ptr<const std::vector<float>>> cache;
+  const std::lock_guard lock(mutex);
+  auto& slot = cache[Key{seed, width, db_per_count, size}];
+  if (auto table = slot.lock()) return table;
+
+  std::vector<double> kernel(2 * width - 1, 0.0);
+  for (int i = 0; i < width; ++i)
+    for (int j = 0; j < width; ++j) kernel[i + j] += 1.0;
+  double k2 = 0.0;
+  for (double v : kernel) k2 += v * v;
+  Rng rng = makeRng(seed, "sensors/radar/speckle");
+  // A sliding window of the noise (draws in the order re[0], im[0], re[1], im[1], ...), each
+  // sample stored twice (at u and u + nk) so that the window is contiguous from its start.
+  const std::size_t nk = kernel.size();
+  std::vector<double> re(2 * nk), im(2 * nk);
+  for (std::size_t t = 0; t < nk; ++t) {
+    re[t] = re[t + nk] = rng.normal();
+    im[t] = im[t + nk] = rng.normal();
+  }
+  auto table = std::make_shared<std::vector<float>>(size);
+  const double to_counts = 10.0 / db_per_count;
+  std::size_t start = 0;  // i mod nk
+  for (std::size_t i = 0; i < size; ++i) {
+    double a = 0.0, b = 0.0;
+    for (std::size_t t = 0; t < nk; ++t) {
+      a += kernel[t] * re[start + t];
+      b += kernel[t] * im[start + t];
+    }
+    const double power = (a * a + b * b) / (2.0 * k2);
+    (*table)[i] = static_cast<float>(to_counts * std::log10(std::max(power, 1e-30)));
+    re[start] = re[start + nk] = rng.normal();  // sample i + nk replaces sample i
+    im[start] = im[start + nk] = rng.normal();
+    if (++start == nk) start = 0;
+  }
+  slot = table;
+  return table;
 }
 
 }  // namespace
@@ -300,35 +359,14 @@ void RadarModel::buildTables() {
   }
   // Speckle: complex white Gaussian noise through an amplitude kernel (two boxes), power
   // normalised to mean 1, stored as counts (fully developed speckle: exponential power).
-  speckle_counts_.clear();
+  speckle_table_.reset();
+  speckle_counts_ = nullptr;
   if (c.speckle) {
     constexpr int kBits = 20;
-    const std::size_t n = (std::size_t{1} << kBits) + bins_;
     speckle_mask_ = (1u << kBits) - 1u;
-    const int w = c.speckle_width_bins;
-    std::vector<double> kernel(2 * w - 1, 0.0);
-    for (int i = 0; i < w; ++i)
-      for (int j = 0; j < w; ++j) kernel[i + j] += 1.0;
-    double k2 = 0.0;
-    for (double v : kernel) k2 += v * v;
-    Rng rng = makeRng(seed_, "sensors/radar/speckle");
-    const std::size_t nk = kernel.size();
-    std::vector<double> re(n + nk), im(n + nk);
-    for (std::size_t i = 0; i < n + nk; ++i) {
-      re[i] = rng.normal();
-      im[i] = rng.normal();
-    }
-    speckle_counts_.resize(n);
-    const double to_counts = 10.0 / c.db_per_count;
-    for (std::size_t i = 0; i < n; ++i) {
-      double a = 0.0, b = 0.0;
-      for (std::size_t t = 0; t < nk; ++t) {
-        a += kernel[t] * re[i + t];
-        b += kernel[t] * im[i + t];
-      }
-      const double power = (a * a + b * b) / (2.0 * k2);
-      speckle_counts_[i] = static_cast<float>(to_counts * std::log10(std::max(power, 1e-30)));
-    }
+    speckle_table_ = speckleTable(seed_, c.speckle_width_bins, c.db_per_count,
+                                  (std::size_t{1} << kBits) + static_cast<std::size_t>(bins_));
+    speckle_counts_ = speckle_table_->data();
   }
 }
 
@@ -593,10 +631,10 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
                                                 kStreak)) < c.streak_probability;
   static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
   const float* spk = kNoSpeckle.data();
-  if (!speckle_counts_.empty()) {
+  if (speckle_counts_ != nullptr) {
     const std::uint64_t off =
         hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
-    spk = speckle_counts_.data() + off;
+    spk = speckle_counts_ + off;
   }
   // Per block of kBlockBins bins, the compressed level before speckle (counts + 0.5, in
   // `level`). A block no deposit reaches holds the background alone, whose level is tabulated.

@@ -27,6 +27,7 @@
 // Randomness: counter-based, keyed by (seed, scan_index, azimuth): the same seed gives the same
 // bytes whatever the thread count. scan() runs `threads` worker threads (the caller included).
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "autonomy/common/messages.hpp"
@@ -263,7 +264,8 @@ class RadarModel {
   float streak_gain_ = 1.0f;                 // floor gain of a streak azimuth
   std::vector<float> background_power_[2];   // [streak][bin]: leakage + floor (x streak gain)
   std::vector<float> background_counts_[2];  // [streak][bin]: its level, counts + 0.5
-  std::vector<float> speckle_counts_;        // log-domain speckle table (counts)
+  std::shared_ptr<const std::vector<float>> speckle_table_;  // shared by equal models
+  const float* speckle_counts_ = nullptr;  // log-domain speckle table (counts), or none
   std::uint32_t speckle_mask_ = 0;
   float strong_threshold_ = 0.0f;  // deposits whose sidelobes may show
   double peak_weight_ = 0.0;       // max horizontal weight * psf peak
