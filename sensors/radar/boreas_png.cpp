@@ -59,15 +59,13 @@ void writeBoreasPng(const std::filesystem::path& path, const RadarScan& scan) {
          "inconsistent radar scan: azimuth stamps, encoder counts, valid flags and power "
          "sizes do not agree");
   }
-  cv::Mat image(rows, kBoreasHeaderBytes + scan.num_bins, CV_8UC1);
-  for (int a = 0; a < rows; ++a) {
-    std::uint8_t* row = image.ptr<std::uint8_t>(a);
-    putLittleEndian(row, static_cast<std::uint64_t>(scan.azimuth_stamps[a].micros()), 8);
-    putLittleEndian(row + 8, scan.encoder_counts[a], 2);
-    row[10] = scan.valid[a];
-    std::memcpy(row + kBoreasHeaderBytes, scan.row(a), static_cast<std::size_t>(scan.num_bins));
-  }
-  writeNoisyGray8PngAtomically(path, image);
+  writeNoisyGray8PngAtomically(
+      path, rows, kBoreasHeaderBytes + scan.num_bins, [&scan](int a, std::uint8_t* row) {
+        putLittleEndian(row, static_cast<std::uint64_t>(scan.azimuth_stamps[a].micros()), 8);
+        putLittleEndian(row + 8, scan.encoder_counts[a], 2);
+        row[10] = scan.valid[a];
+        std::memcpy(row + kBoreasHeaderBytes, scan.row(a), static_cast<std::size_t>(scan.num_bins));
+      });
 }
 
 RadarScan readBoreasPng(const std::filesystem::path& path, const BoreasFormat& format) {

@@ -19,32 +19,34 @@ constexpr int kDistanceCodes = 2;  // unused, but sent (two 1-bit codes, as zlib
 constexpr std::array<int, 19> kLengthOrder = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
                                               11, 4,  12, 3, 13, 2, 14, 1, 15};
 
-// LSB-first bit packing into a buffer sized in advance (no bounds checks in the loop).
+// LSB-first bit packing into a buffer sized in advance with 8 bytes of slack (no bounds checks,
+// no branches: every flush stores 8 bytes and advances by the whole bytes in them).
 class BitWriter {
  public:
   explicit BitWriter(std::uint8_t* p) : p_(p) {}
-  void put(std::uint32_t bits, int count) {
+  // Up to 3 codes of at most 15 bits may be added between flushes (7 + 45 bits < 64).
+  void add(std::uint32_t bits, int count) {
     acc_ |= static_cast<std::uint64_t>(bits) << used_;
     used_ += count;
-    if (used_ >= 32) {
-      const std::uint32_t word = static_cast<std::uint32_t>(acc_);
-      if constexpr (std::endian::native == std::endian::little) {
-        std::memcpy(p_, &word, 4);
-      } else {
-        for (int i = 0; i < 4; ++i) p_[i] = static_cast<std::uint8_t>(word >> (8 * i));
-      }
-      p_ += 4;
-      acc_ >>= 32;
-      used_ -= 32;
+  }
+  void flush() {
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(p_, &acc_, 8);
+    } else {
+      for (int i = 0; i < 8; ++i) p_[i] = static_cast<std::uint8_t>(acc_ >> (8 * i));
     }
+    const int bytes = used_ >> 3;
+    p_ += bytes;
+    acc_ >>= 8 * bytes;  // bytes <= 6
+    used_ &= 7;
+  }
+  void put(std::uint32_t bits, int count) {
+    add(bits, count);
+    flush();
   }
   // Pads to a whole byte and returns the end of the written bytes.
   std::uint8_t* finish() {
-    while (used_ > 0) {
-      *p_++ = static_cast<std::uint8_t>(acc_);
-      acc_ >>= 8;
-      used_ = std::max(0, used_ - 8);
-    }
+    if (used_ > 0) put(0, 8 - used_);
     return p_;
   }
 
@@ -159,7 +161,15 @@ void writeBlock(const std::uint8_t* data, std::size_t n, bool final, BitWriter& 
   // Code and length in one word per byte value: one table load per byte.
   std::array<std::uint32_t, 256> table{};
   for (int s = 0; s < 256; ++s) table[s] = lit_code[s] | (std::uint32_t{lit_len[s]} << 16);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+  for (; i + 3 <= n; i += 3) {
+    const std::uint32_t e0 = table[data[i]], e1 = table[data[i + 1]], e2 = table[data[i + 2]];
+    bw.add(e0 & 0xFFFFu, static_cast<int>(e0 >> 16));
+    bw.add(e1 & 0xFFFFu, static_cast<int>(e1 >> 16));
+    bw.add(e2 & 0xFFFFu, static_cast<int>(e2 >> 16));
+    bw.flush();
+  }
+  for (; i < n; ++i) {
     const std::uint32_t e = table[data[i]];
     bw.put(e & 0xFFFFu, static_cast<int>(e >> 16));
   }

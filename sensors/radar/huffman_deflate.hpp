@@ -3,10 +3,10 @@
 // no string matching: the right tool for images of speckle (radar scans), whose filtered bytes
 // have a skewed distribution but hardly any repeats worth finding. Each block of up to
 // `block_bytes` input bytes gets its own dynamic code (length-limited to 15 bits). On a simulated
-// 400 x 1723 scan (Sub-filtered): 2.2 ms and 388 kB, where zlib's own Huffman-only mode
-// (Z_HUFFMAN_ONLY) takes 7-8 ms for 391 kB and OpenCV's PNG writer (adaptive filters, zlib level
-// 1) 15 ms for 421 kB (CPU times on this machine). One block per scan compresses best (the rows
-// of a scan share their statistics). Any inflate decodes it.
+// 400 x 1723 scan (Sub-filtered): 1.0 ms and 388 kB, where zlib's own Huffman-only mode
+// (Z_HUFFMAN_ONLY) takes 5-8 ms for 391 kB and OpenCV's PNG encoder (adaptive filters, zlib level
+// 1) 15 ms for 421 kB (CPU times on this machine, loaded). One block per scan compresses best
+// (the rows of a scan share their statistics). Any inflate decodes it.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -1,9 +1,12 @@
 #include "sensors/radar/png_file.hpp"
 
 #include <zlib.h>
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -173,32 +176,34 @@ void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image)
   writeFileAtomically(path, encoded.data(), encoded.size());
 }
 
-void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
-  if (image.type() != CV_8UC1 || image.rows <= 0 || image.cols <= 0) {
-    fail(path, "cannot encode PNG: not a non-empty 8-bit single-channel image");
-  }
-  const std::size_t width = static_cast<std::size_t>(image.cols);
-  const std::size_t rows = static_cast<std::size_t>(image.rows);
+void writeNoisyGray8PngAtomically(const std::filesystem::path& path, int rows, int width,
+                                  const std::function<void(int, std::uint8_t*)>& fill_row) {
+  if (rows <= 0 || width <= 0) fail(path, "cannot encode PNG: empty image");
+  const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(rows);
+  // Buffers kept per thread: a dataset writes thousands of scans, and fresh megabytes for each
+  // one cost page faults and zeroing.
+  thread_local std::vector<std::uint8_t> row, filtered, out;
+  row.resize(w);
+  filtered.resize((w + 1) * h);
   // Filtered scanlines: filter type 1 (Sub) on every row, the byte minus its left neighbour.
-  std::vector<std::uint8_t> filtered((width + 1) * rows);
-  for (std::size_t r = 0; r < rows; ++r) {
-    const std::uint8_t* __restrict in = image.ptr<std::uint8_t>(static_cast<int>(r));
-    std::uint8_t* __restrict o = filtered.data() + r * (width + 1);
+  for (std::size_t r = 0; r < h; ++r) {
+    fill_row(static_cast<int>(r), row.data());
+    const std::uint8_t* __restrict in = row.data();
+    std::uint8_t* __restrict o = filtered.data() + r * (w + 1);
     o[0] = 1;
     o[1] = in[0];
-    for (std::size_t c = 1; c < width; ++c) o[c + 1] = static_cast<std::uint8_t>(in[c] - in[c - 1]);
+    for (std::size_t c = 1; c < w; ++c) o[c + 1] = static_cast<std::uint8_t>(in[c] - in[c - 1]);
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(filtered.size() + filtered.size() / 8 + 1024);
-  out.insert(out.end(), kPngSignature.begin(), kPngSignature.end());
+  out.resize(kPngSignature.size());
+  std::copy(kPngSignature.begin(), kPngSignature.end(), out.begin());
   std::size_t start = out.size();
   out.resize(start + 8);
-  putBigEndian32(out, static_cast<std::uint32_t>(width));
-  putBigEndian32(out, static_cast<std::uint32_t>(rows));
-  for (const std::uint8_t v : {8, 0, 0, 0, 0})
+  putBigEndian32(out, static_cast<std::uint32_t>(w));
+  putBigEndian32(out, static_cast<std::uint32_t>(h));
+  for (const std::uint8_t v : {8, 0, 0, 0, 0}) {
     out.push_back(v);  // depth 8, grey, deflate, no interlace
+  }
   closeChunk(out, start, "IHDR");
-
   start = out.size();
   out.resize(start + 8);
   appendHuffmanOnlyZlib(filtered.data(), filtered.size(), out);
@@ -207,6 +212,15 @@ void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::M
   out.resize(start + 8);
   closeChunk(out, start, "IEND");
   writeFileAtomically(path, out.data(), out.size());
+}
+
+void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
+  if (image.type() != CV_8UC1 || image.rows <= 0 || image.cols <= 0) {
+    fail(path, "cannot encode PNG: not a non-empty 8-bit single-channel image");
+  }
+  writeNoisyGray8PngAtomically(path, image.rows, image.cols, [&](int r, std::uint8_t* out) {
+    std::memcpy(out, image.ptr<std::uint8_t>(r), static_cast<std::size_t>(image.cols));
+  });
 }
 
 }  // namespace rtr::sensors
