@@ -1,4 +1,5 @@
 // rtr dataset SCENARIO.yaml -o DIR: the scenario's teach drive as a Boreas-layout dataset.
+#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -18,6 +19,12 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void onSignal(int) { g_stop.store(true); }
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::string formatDuration(double s) {
   char buf[32];
@@ -46,6 +53,7 @@ class DatasetCommand : public Command {
     const sim::Scenario scenario = sim::loadScenario(scenario_);
     sim::TeachRig rig = sim::buildTeachRig(scenario);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const double setup_cpu_s = processCpuSeconds();
 
     const sim::Phase& teach = scenario.teach();
     double goal_m = teach.pilot.distance_m > 0.0 ? teach.pilot.distance_m : rig.world->route.length();
@@ -100,6 +108,10 @@ class DatasetCommand : public Command {
       j["setup_time_s"] = setup_s;
       j["run_wall_time_s"] = summary.wall_time_s;
       j["run_real_time_factor"] = summary.real_time_factor;
+      // CPU time of the process (all threads; the setup's share separately): unlike wall time it
+      // does not grow when other processes share the cores.
+      j["cpu_time_s"] = processCpuSeconds();
+      j["setup_cpu_time_s"] = setup_cpu_s;
       std::cout << j.dump() << "\n";
     } else {
       std::printf("%s: %lld scans, %.1f m in %.1f s of sim time; %.1f s wall (%.1fx real time)\n",
