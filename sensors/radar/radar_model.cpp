@@ -30,16 +30,17 @@ constexpr double kDeg = kPi / 180.0;
 
 double dbToLinear(double db) { return std::pow(10.0, db / 10.0); }
 
-// cos^n for the exponents materials use most, without a pow() call per surface.
-double incidencePower(double c, double n) {
-  if (n == 1.0) return c;
-  if (n == 0.0) return 1.0;
-  if (n == 2.0) return c * c;
-  if (n == 3.0) return c * c * c;
-  if (n == 4.0) return (c * c) * (c * c);
-  if (n == 0.5) return std::sqrt(c);
-  if (n == 1.5) return c * std::sqrt(c);
-  return std::pow(c, n);
+// cos^n for n = k / 2, k = half_exponent in [0, 15], by the bits of k and without branches on the
+// material (the materials met by consecutive rays change unpredictably); pow() otherwise.
+double cosPower(double c, int half_exponent, double exponent) {
+  if (half_exponent < 0) return std::pow(c, exponent);
+  const int k = half_exponent;
+  const double c2 = c * c;
+  double r = (k & 1) ? std::sqrt(c) : 1.0;
+  r *= (k & 2) ? c : 1.0;
+  r *= (k & 4) ? c2 : 1.0;
+  r *= (k & 8) ? c2 * c2 : 1.0;
+  return r;
 }
 
 // Counter-based randomness: a SplitMix64 finaliser over (key, a, b, c). Keys of different
@@ -239,6 +240,21 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   bins_ = config_.numBins();
   azimuth_step_rad_ = 2.0 * kPi / config_.num_azimuths;
   buildTables();
+  // The radar's view of each material, and of unknown ids (the last entry: opaque, defaults).
+  surface_materials_.clear();
+  for (std::size_t i = 0; i <= world_.materials.size(); ++i) {
+    const worlds::Material& mt =
+        i < world_.materials.size() ? world_.materials[i] : default_material_;
+    SurfaceMaterial sm;
+    sm.backscatter = mt.backscatter;
+    sm.transmission = i < world_.materials.size() ? mt.transmission : 0.0;
+    sm.exponent = mt.incidence_exponent;
+    const double k = 2.0 * mt.incidence_exponent;
+    sm.half_exponent = k == std::floor(k) && k >= 0.0 && k <= 15.0 ? static_cast<int>(k) : -1;
+    sm.point_like = mt.point_like;
+    sm.vegetation = mt.vegetation;
+    surface_materials_.push_back(sm);
+  }
   const int m = config_.columns_per_azimuth;
   const int cast = config_.num_azimuths + 2 * kBeamSpan;
   columns_.resize(static_cast<std::size_t>(cast) * m);
@@ -401,7 +417,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   std::uint64_t rays = 0, surfaces = 0;
   const float strong_threshold = c.azimuth_sidelobes ? strong_threshold_ : INFINITY;
   const ContinuationConfig& cont = c.continuation;
-  const std::vector<worlds::Material>& materials = world_.materials;
+  const std::size_t n_materials = surface_materials_.size() - 1;  // the last: unknown ids
 
   // Primary rays of every fan.
   std::vector<CastScratch::Fan>& fans = scratch.fans;
@@ -450,8 +466,9 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       const Ray& ray = scratch.rays[q];
       const CastScratch::Context& ctx = scratch.context[q];
       // Continuation through a semi-transparent surface (castThrough()'s rules).
-      const double t_mat =
-          hit.material < materials.size() ? materials[hit.material].transmission : 0.0;
+      const SurfaceMaterial& mat =
+          surface_materials_[std::min<std::size_t>(hit.material, n_materials)];
+      const double t_mat = mat.transmission;
       if (ctx.surfaces + 1 < cont.max_interactions && t_mat > 0.0) {
         const double transmission = ctx.transmission * t_mat;
         Ray next = ray;
@@ -466,14 +483,13 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       const CastScratch::Fan& fan = fans[ctx.column];
       std::vector<Deposit>& out = columns_[static_cast<std::size_t>(slot) * m + ctx.column];
       const double r = hit.distance_m;
-      const worlds::Material& mat =
-          hit.material < materials.size() ? materials[hit.material] : default_material_;
       const Vec3 n_w = hit.normal.cast<double>();
       const double cos_i = std::clamp(std::abs(n_w.dot(ray.direction)), 0.0, 1.0);
+      const double inv_cc = 1.0 / std::max(cos_i, c.min_incidence_cos);
       double sigma = mat.backscatter;
       if (c.incidence_dependence) {
-        const double cn = incidencePower(cos_i, mat.incidence_exponent);
-        sigma *= mat.point_like ? cn : cn / std::max(cos_i, c.min_incidence_cos);
+        const double cn = cosPower(cos_i, mat.half_exponent, mat.exponent);
+        sigma *= mat.point_like ? cn : cn * inv_cc;
       }
       const double t_in = c.foliage_attenuation ? ctx.transmission : 1.0;
       const double rr = c.range_loss ? r : c.reference_range_m;
@@ -483,11 +499,10 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       if (c.range_footprint) {
         const double se = row.sin_e, ce = row.cos_e;
         const Vec3 e_el = C * Vec3(-se * fan.cp, -se * fan.sp, ce);
-        const double cc = std::max(cos_i, c.min_incidence_cos);
         const double dr =
             r *
-            (std::abs(n_w.dot(e_el)) * row.extent_rad + std::abs(n_w.dot(fan.e_az)) * col_width) /
-            cc;
+            (std::abs(n_w.dot(e_el)) * row.extent_rad + std::abs(n_w.dot(fan.e_az)) * col_width) *
+            inv_cc;
         len = std::clamp(dr * inv_res, min_len_bins, max_len_bins);
       }
       // Returns 30 dB under the noise floor cannot move a byte (0.004 dB): not worth splatting.

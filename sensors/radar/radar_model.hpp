@@ -252,11 +252,17 @@ class RadarModel {
   double azimuth_step_rad_ = 0.0;
   std::vector<Row> rows_;  // [phase * rows + i]
   int rows_per_fan_ = 0;
-  worlds::Material default_material_;   // for ids outside world.materials
-  std::vector<float> h_lut_;            // G_h * column width over +/- 3 azimuths
-  float h_lut_step_ = 0.0f;             // rad per h_lut_ entry
-  std::vector<float> column_offsets_;   // [s * m + j]: fan azimuth - boresight (rad)
-  std::vector<float> sidelobe_weight_;  // [|dk|]: two-way sidelobe gain * slot width
+  worlds::Material default_material_;  // for ids outside world.materials
+  struct SurfaceMaterial {             // the fields of a Material the radar equation reads, compact
+    double backscatter, transmission, exponent;
+    int half_exponent;  // 2 * incidence exponent when that is an integer in [0, 15], else -1
+    bool point_like, vegetation;
+  };
+  std::vector<SurfaceMaterial> surface_materials_;  // [material id], then unknown ids
+  std::vector<float> h_lut_;                        // G_h * column width over +/- 3 azimuths
+  float h_lut_step_ = 0.0f;                         // rad per h_lut_ entry
+  std::vector<float> column_offsets_;               // [s * m + j]: fan azimuth - boresight (rad)
+  std::vector<float> sidelobe_weight_;              // [|dk|]: two-way sidelobe gain * slot width
   int sidelobe_span_ = 0;
   std::vector<float> floor_, leak_;          // per bin, linear
   float inv_scale_ = 0.0f;                   // profile units -> linear power (psf normalisation)
