@@ -1,9 +1,6 @@
 #include "sensors/radar/radar_model.hpp"
 
-#include <time.h>
-
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -12,7 +9,6 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
-#include <thread>
 #include <tuple>
 
 #if defined(__SSE2__)
@@ -69,42 +65,9 @@ inline float fastLog2(float x) {
               0.584962501f);
 }
 
-// CPU time of the calling thread (s): diagnostics that a loaded machine does not inflate.
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // Two-way Gaussian main lobe with the given -3 dB width.
 double gaussianGain(double offset_rad, double width_rad) {
   return std::exp(-4.0 * std::numbers::ln2 * offset_rad * offset_rad / (width_rad * width_rad));
-}
-
-// Runs body(i, scratch) for i in [0, n) on `threads` threads (the caller included); returns the
-// CPU time the workers spent (s).
-template <class Body>
-double parallelFor(int n, int threads, const Body& body) {
-  constexpr int kChunk = 4;
-  std::atomic<int> next{0};
-  std::vector<double> cpu(static_cast<std::size_t>(std::max(1, threads)), 0.0);
-  auto worker = [&](std::size_t w) {
-    const double c0 = threadCpuSeconds();
-    auto scratch = body.makeScratch();
-    for (;;) {
-      const int i0 = next.fetch_add(kChunk);
-      if (i0 >= n) break;
-      for (int i = i0; i < std::min(n, i0 + kChunk); ++i) body(i, scratch);
-    }
-    cpu[w] = threadCpuSeconds() - c0;
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& t : pool) t.join();
-  double total = 0.0;
-  for (double v : cpu) total += v;
-  return total;
 }
 
 // The log-domain speckle table of (seed, kernel width, dB per count, size): `size` values of
@@ -263,7 +226,12 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
   poses_.resize(cast);
+  pool_ = std::make_unique<WorkerPool>(config_.threads);
+  cast_scratch_.resize(static_cast<std::size_t>(pool_->size()));
+  render_scratch_.resize(static_cast<std::size_t>(pool_->size()));
 }
+
+RadarModel::~RadarModel() = default;
 
 double RadarModel::horizontalGain(double offset_rad) const {
   return gaussianGain(offset_rad, config_.beam_width_horizontal_deg * kDeg);
@@ -783,27 +751,14 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     }
   }
 
-  struct CastBody {
-    RadarModel* self;
-    std::int64_t scan_index;
-    CastScratch makeScratch() const { return {}; }
-    void operator()(int k, CastScratch& scratch) const {
-      self->castAzimuth(k, scan_index, scratch);
-    }
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  const double cast_cpu = parallelFor(n_cast, c.threads, CastBody{this, scan_index});
+  const double cast_cpu = pool_->run(n_cast, kChunk, [this, scan_index](int worker, int slot) {
+    castAzimuth(slot, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
+  });
   const auto t1 = std::chrono::steady_clock::now();
-  struct RenderBody {
-    const RadarModel* self;
-    std::int64_t scan_index;
-    RadarScan* out;
-    RenderScratch makeScratch() const { return {}; }
-    void operator()(int k, RenderScratch& scratch) const {
-      self->renderAzimuth(k, scan_index, scratch, *out);
-    }
-  };
-  const double render_cpu = parallelFor(n_az, c.threads, RenderBody{this, scan_index, &out});
+  const double render_cpu = pool_->run(n_az, kChunk, [this, scan_index, &out](int worker, int k) {
+    renderAzimuth(k, scan_index, render_scratch_[static_cast<std::size_t>(worker)], out);
+  });
   const auto t2 = std::chrono::steady_clock::now();
 
   stats_ = {};

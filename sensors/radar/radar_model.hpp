@@ -25,7 +25,8 @@
 //     speckle (exponential power, range-correlated like the point spread), log compression
 //     (db_per_count) and 8-bit saturation.
 // Randomness: counter-based, keyed by (seed, scan_index, azimuth): the same seed gives the same
-// bytes whatever the thread count. scan() runs `threads` worker threads (the caller included).
+// bytes whatever the thread count. scan() runs on `threads` threads (the caller included), kept
+// in a pool for the model's lifetime.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -33,6 +34,7 @@
 #include "autonomy/common/messages.hpp"
 #include "autonomy/common/se3.hpp"
 #include "autonomy/common/time.hpp"
+#include "sensors/radar/worker_pool.hpp"
 #include "sensors/raycast/ray_caster.hpp"
 #include "sensors/trajectory.hpp"
 #include "worlds/world_description.hpp"
@@ -168,6 +170,9 @@ class RadarModel {
   /// for multipath; `caster` and `world` must outlive the model.
   RadarModel(const RadarConfig& config, const RayCaster& caster,
              const worlds::WorldDescription& world, std::uint64_t seed);
+  ~RadarModel();
+  RadarModel(const RadarModel&) = delete;
+  RadarModel& operator=(const RadarModel&) = delete;
 
   /// One rotation starting at `start`; `scan_index` keys the randomness (use the scan count).
   RadarScan scan(const Trajectory& truth, Time start, std::int64_t scan_index);
@@ -286,6 +291,10 @@ class RadarModel {
   };
   std::vector<Ring> rings_;
   RadarScanStats stats_;
+  static constexpr int kChunk = 4;         // azimuths per hand-out to a worker
+  std::unique_ptr<WorkerPool> pool_;       // config_.threads threads, the caller of scan() included
+  std::vector<CastScratch> cast_scratch_;  // [worker]
+  std::vector<RenderScratch> render_scratch_;  // [worker]
 };
 
 }  // namespace rtr::sensors

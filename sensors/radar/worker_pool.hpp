@@ -1,0 +1,48 @@
+#pragma once
+// WorkerPool: a fixed set of threads that run index ranges together with the calling thread.
+// RadarModel::scan() has two parallel phases per scan; starting threads for each of them cost
+// about 0.5 ms of CPU a scan (thread start-up, fresh stacks, fresh scratch buffers), a tenth of
+// the model's own work. Which thread runs which index depends on timing, so callers keep results
+// per index (the radar's output does not depend on it).
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace rtr::sensors {
+
+class WorkerPool {
+ public:
+  /// `threads` >= 1 threads in all: the caller of run() and threads - 1 started here.
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int size() const { return static_cast<int>(threads_.size()) + 1; }
+
+  /// Calls body(worker, i) once for every i in [0, n), in chunks of `chunk` consecutive indices
+  /// taken in turn by the threads; worker is 0 for the caller, 1 .. size() - 1 for the others.
+  /// Returns when every call has returned, with the CPU time the threads spent in them (s).
+  /// One run at a time (not reentrant); body must not throw.
+  double run(int n, int chunk, const std::function<void(int, int)>& body);
+
+ private:
+  void work(int worker);
+  void loop(int worker);
+
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  const std::function<void(int, int)>* body_ = nullptr;
+  int n_ = 0, chunk_ = 1;
+  int next_ = 0;  // next index to hand out (under mutex_: a chunk is a few microseconds of work)
+  std::uint64_t generation_ = 0;
+  int running_ = 0;
+  bool stop_ = false;
+  std::vector<double> cpu_s_;
+};
+
+}  // namespace rtr::sensors
