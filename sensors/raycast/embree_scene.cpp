@@ -31,23 +31,33 @@ struct EmbreeScene::Impl {
     if (device) rtcReleaseDevice(device);
   }
 
-  // Attaches the triangles `idx` (3 vertex indices each) over the shared `vertices`.
-  void attach(const std::vector<float>& vertices, const std::vector<unsigned>& idx,
-              worlds::MaterialId material) {
-    if (idx.empty()) return;
+  // A triangle geometry over the shared `vertices` with room for `triangles` triangles; its
+  // index buffer (3 vertex indices per triangle) is filled by the caller, then attach()ed.
+  RTCGeometry newTriangles(const std::vector<float>& vertices, std::size_t triangles,
+                           unsigned** index) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices.data(), 0,
                                3 * sizeof(float), (vertices.size() - 1) / 3);
-    const std::size_t nt = idx.size() / 3;
-    auto* out = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
-    std::copy(idx.begin(), idx.end(), out);
+    *index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
+    return g;
+  }
+  void attach(RTCGeometry g, std::size_t triangles_in_g, worlds::MaterialId material) {
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(scene, g);
     rtcReleaseGeometry(g);
     if (geometry_material.size() <= id) geometry_material.resize(id + 1, 0);
     geometry_material[id] = material;
-    triangles += nt;
+    triangles += triangles_in_g;
+  }
+  // Attaches the triangles `idx` (3 vertex indices each) over the shared `vertices`.
+  void attach(const std::vector<float>& vertices, const std::vector<unsigned>& idx,
+              worlds::MaterialId material) {
+    if (idx.empty()) return;
+    unsigned* out = nullptr;
+    RTCGeometry g = newTriangles(vertices, idx.size() / 3, &out);
+    std::copy(idx.begin(), idx.end(), out);
+    attach(g, idx.size() / 3, material);
   }
 };
 
@@ -68,19 +78,43 @@ void addTerrain(EmbreeScene::Impl& impl, const worlds::Heightfield& hf) {
       v[3 * k + 2] = hf.heights[k];
     }
   }
-  // Cells grouped by the material of their lower-left vertex, two triangles each.
+  // Cells grouped by the material of their lower-left vertex, two triangles each, written
+  // straight into each material's index buffer.
   const bool have_mat = hf.materials.size() == nv;
-  std::map<worlds::MaterialId, std::vector<unsigned>> by_material;
+  auto material = [&](std::size_t vertex) -> worlds::MaterialId {
+    return have_mat ? hf.materials[vertex] : 0;
+  };
+  std::vector<std::size_t> cells;  // [material id]
+  for (int j = 0; j + 1 < hf.ny; ++j) {
+    for (int i = 0; i + 1 < hf.nx; ++i) {
+      const std::size_t m = material(static_cast<std::size_t>(i + hf.nx * j));
+      if (cells.size() <= m) cells.resize(m + 1, 0);
+      ++cells[m];
+    }
+  }
+  std::vector<RTCGeometry> geometry(cells.size(), nullptr);
+  std::vector<unsigned*> cursor(cells.size(), nullptr);
+  for (std::size_t m = 0; m < cells.size(); ++m) {
+    if (cells[m] > 0) geometry[m] = impl.newTriangles(v, 2 * cells[m], &cursor[m]);
+  }
   for (int j = 0; j + 1 < hf.ny; ++j) {
     for (int i = 0; i + 1 < hf.nx; ++i) {
       const unsigned a = static_cast<unsigned>(i + hf.nx * j);
       const unsigned b = a + 1, d = a + static_cast<unsigned>(hf.nx), e = d + 1;
-      const worlds::MaterialId m = have_mat ? hf.materials[a] : 0;
+      unsigned*& t = cursor[material(a)];
       // Counter-clockwise seen from above: normals point up.
-      for (const unsigned t : {a, b, e, a, e, d}) by_material[m].push_back(t);
+      t[0] = a;
+      t[1] = b;
+      t[2] = e;
+      t[3] = a;
+      t[4] = e;
+      t[5] = d;
+      t += 6;
     }
   }
-  for (const auto& [m, idx] : by_material) impl.attach(v, idx, m);
+  for (std::size_t m = 0; m < cells.size(); ++m) {
+    if (cells[m] > 0) impl.attach(geometry[m], 2 * cells[m], static_cast<worlds::MaterialId>(m));
+  }
 }
 
 void addMeshes(EmbreeScene::Impl& impl, const std::vector<worlds::Mesh>& meshes) {
