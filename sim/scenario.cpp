@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "autonomy/common/config_error.hpp"
+#include "sim/autonomy_config.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -22,6 +23,31 @@ void readPilot(const YamlReader& r, PilotConfig& c) {
   r.read("wander_time_s", c.wander_time_s);
   r.read("distance_m", c.distance_m);
   r.read("stall_time_s", c.stall_time_s);
+  r.validate(c);
+}
+
+std::vector<TimeWindow> readWindows(const YamlReader& r, const char* key) {
+  std::vector<TimeWindow> out;
+  for (const auto& w : r.children(key)) {
+    TimeWindow tw;
+    tw.start_s = w.require<double>("start_s", Range<double>::between(0.0, 1e6));
+    tw.duration_s = w.require<double>("duration_s", Range<double>::greaterThan(0.0));
+    out.push_back(tw);
+  }
+  return out;
+}
+
+void readFaults(const YamlReader& r, FaultConfig& c) {
+  r.read("radar_drop_probability", c.radar_drop_probability, Range<double>::between(0.0, 1.0));
+  c.radar_outages = readWindows(r, "radar_outages");
+  r.read("radar_corrupt_probability", c.radar_corrupt_probability, Range<double>::between(0.0, 1.0));
+  c.gyro_outages = readWindows(r, "gyro_outages");
+  if (auto b = r.optionalChild("gyro_bias_step")) {
+    c.gyro_bias_step.at_s = b->require<double>("at_s", Range<double>::between(0.0, 1e6));
+    c.gyro_bias_step.bias_radps = b->require<double>("bias_radps", Range<double>::between(-1.0, 1.0));
+  }
+  c.gps_outages = readWindows(r, "gps_outages");
+  r.read("nan_commands_at_s", c.nan_commands_at_s);
   r.validate(c);
 }
 
@@ -45,6 +71,27 @@ Phase readPhase(const YamlReader& r) {
   } else if (kind == "repeat") {
     phase.kind = PhaseKind::kRepeat;
     r.read("count", phase.repeat_count, Range<int>::between(1, 100));
+    std::string driver = "navigator";
+    r.read("driver", driver);
+    if (driver == "navigator") {
+      phase.driver = RepeatDriver::kNavigator;
+    } else if (driver == "pilot") {
+      phase.driver = RepeatDriver::kPilot;
+    } else {
+      r.fail("driver", "expected navigator or pilot, got \"" + driver + "\"");
+    }
+    if (auto pilot = r.optionalChild("pilot")) readPilot(*pilot, phase.pilot);
+    if (auto off = r.optionalChild("start_offset")) {
+      double x = 0.0, y = 0.0, yaw_deg = 0.0;
+      off->read("x_m", x, Range<double>::between(-20.0, 20.0));
+      off->read("y_m", y, Range<double>::between(-20.0, 20.0));
+      off->read("yaw_deg", yaw_deg, Range<double>::between(-180.0, 180.0));
+      phase.start_offset = SE2(x, y, yaw_deg * kDegToRad);
+    }
+    r.read("intervention_distance_m", phase.intervention_distance_m,
+           Range<double>::between(0.5, 100.0));
+    r.read("max_interventions", phase.max_interventions, Range<int>::between(0, 1000));
+    if (auto f = r.optionalChild("faults")) readFaults(*f, phase.faults);
   } else {
     r.fail("kind", "expected teach or repeat, got \"" + kind + "\"");
   }
@@ -66,6 +113,7 @@ void readSimulation(const YamlReader& r, SimulatorConfig& c) {
 
 void readRecording(const YamlReader& r, RecordingConfig& c) {
   r.read("radar", c.radar);
+  r.read("points", c.points);
   r.read("truth_rate_hz", c.truth_rate_hz);
   long long origin = c.time_origin_us;
   r.read("time_origin_us", origin);
@@ -80,6 +128,32 @@ void RecordingConfig::validate() const {
               "truth_rate_hz", "must be in (0, 500] Hz (the physics rate)");
   checkConfig(time_origin_us >= 0 && time_origin_us < 4000000000000000LL, "time_origin_us",
               "must be in [0, 4e15] us");
+}
+
+int Scenario::repeatCount() const {
+  int n = 0;
+  for (const auto& p : phases) {
+    if (p.kind == PhaseKind::kRepeat) n += p.repeat_count;
+  }
+  return n;
+}
+
+void applyOverrides(Scenario& sc, const ScenarioOverrides& o) {
+  if (o.seed) sc.seed = *o.seed;
+  if (!o.repeats) return;
+  checkConfig(*o.repeats >= 0 && *o.repeats <= 100, "--repeats", "must be in [0, 100]");
+  // Keep the first repeat phase's settings (driver, faults) for the new count.
+  Phase repeat;
+  repeat.kind = PhaseKind::kRepeat;
+  for (const auto& p : sc.phases) {
+    if (p.kind == PhaseKind::kRepeat) {
+      repeat = p;
+      break;
+    }
+  }
+  std::erase_if(sc.phases, [](const Phase& p) { return p.kind == PhaseKind::kRepeat; });
+  repeat.repeat_count = *o.repeats;
+  if (*o.repeats > 0) sc.phases.push_back(repeat);
 }
 
 bool Scenario::hasRepeats() const {
@@ -147,6 +221,11 @@ Scenario loadScenario(const std::filesystem::path& file) {
   sc.simulation.gyro_period_s = gyroPeriod(sc.modules);
   sc.simulation.gps_period_s = gpsPeriod(sc.modules);
   if (auto rec = root.optionalChild("recording")) readRecording(*rec, sc.recording);
+  // The stack gets the robot's calibration: the mounts the simulated sensors use.
+  sc.navigator.odometry.T_robot_radar = sc.modules.radar.T_robot_radar;
+  sc.navigator.odometry.C_robot_gyro = sc.T_robot_gyro.rotation();
+  sc.navigator.map_name = sc.name;
+  if (auto autonomy = root.optionalChild("autonomy")) readAutonomyConfig(*autonomy, sc.navigator);
 
   if (!root.has("phases")) root.fail("phases", "required key is missing");
   for (const auto& p : root.children("phases")) sc.phases.push_back(readPhase(p));

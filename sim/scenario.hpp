@@ -13,7 +13,14 @@
 //       pilot: {speed_mps: 1.0, lateral_offset_m: 0.0, wander_m: 0.03, distance_m: 0, ...}
 //       # or, instead of the pilot: commands: [{duration_s: 5, v_mps: 1.0, w_radps: 0.0}, ...]
 //     - kind: repeat
-//       count: 3
+//       count: 3                       # repeats of the taught route (1 teach + 3 repeats)
+//       driver: navigator              # or pilot: the pilot drives, the stack only localizes
+//       pilot: {...}                   # the driver in `driver: pilot` repeats (lateral_offset_m
+//                                      # for localization tests); interventions use its speed
+//       start_offset: {x_m, y_m, yaw_deg}  # the robot starts off the teach start (robot frame)
+//       intervention_distance_m: 5     # how far the pilot drives after a halt before handing back
+//       faults: {...}                  # sim/faults.hpp
+//   autonomy: {...}                    # the stack's config overrides (sim/autonomy_config.hpp)
 //   recording: {radar: true, truth_rate_hz: 100, time_origin_us: 1700000000000000}
 //
 // POSE is {xyz: [x, y, z] (m), rpy_deg: [roll, pitch, yaw] (deg)}. Unknown keys, wrong types and bad
@@ -23,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "autonomy/navigation/navigator.hpp"
+#include "sim/faults.hpp"
 #include "sim/kinematic_plant.hpp"
 #include "sim/module_configs.hpp"
 #include "sim/pilot.hpp"
@@ -31,6 +40,9 @@
 namespace rtr::sim {
 
 enum class PhaseKind { kTeach, kRepeat };
+/// Who drives a repeat: the Navigator (the closed loop), or the pilot while the Navigator only
+/// localizes (open loop, e.g. a drive offset from the teach to test localization).
+enum class RepeatDriver { kNavigator, kPilot };
 
 struct Phase {
   PhaseKind kind = PhaseKind::kTeach;
@@ -38,12 +50,20 @@ struct Phase {
   PilotConfig pilot;                    ///< teach: the route pilot...
   std::vector<CommandSegment> commands; ///< ...or explicit commands when non-empty.
   int repeat_count = 1;                 ///< repeat: number of repeats.
+  RepeatDriver driver = RepeatDriver::kNavigator;
+  SE2 start_offset;                     ///< repeat: T_start_robot at the beginning (robot frame).
+  /// repeat: distance the pilot drives along the route after a halt before it hands back (m).
+  double intervention_distance_m = 5.0;
+  /// repeat: interventions after which the repeat is abandoned (the route is not repeatable).
+  int max_interventions = 20;
+  FaultConfig faults;                   ///< repeat: injected faults.
 };
 
 enum class VehicleModel { kWarthog, kKinematic };
 
 struct RecordingConfig {
   bool radar = true;             ///< Write radar/<us>.png (false: poses and IMU only).
+  bool points = true;            ///< `rtr run`: write repeat_<k>/points.csv (extracted radar points).
   double truth_rate_hz = 100.0;  ///< Rate of applanix/gps_post_process.csv (Boreas: 200 Hz).
   /// Microseconds of sim time 0 in the files' time base: 16-digit Boreas-like stamps, so the
   /// radar file names sort in time order as text (2023-11-14T22:13:20Z).
@@ -63,15 +83,25 @@ struct Scenario {
   SE3 T_robot_gps;                    ///< RTK antenna (from GpsConfig::antenna_robot_m).
   SimulatorConfig simulation;
   RecordingConfig recording;
+  /// The stack's configuration (autonomy: overrides), with the robot's calibrated extrinsics.
+  navigation::NavigatorConfig navigator;
   std::vector<Phase> phases;
 
   /// The first teach phase (validation guarantees there is one, first).
   const Phase& teach() const { return phases.front(); }
   bool hasRepeats() const;
+  /// Total number of repeats over all repeat phases.
+  int repeatCount() const;
 };
 
 /// Loads and validates a scenario file (throws ConfigError with file:line:column).
 Scenario loadScenario(const std::filesystem::path& file);
+/// Command-line overrides of a loaded scenario (`rtr run --seed --repeats`).
+struct ScenarioOverrides {
+  std::optional<std::uint64_t> seed;
+  std::optional<int> repeats;  ///< Replaces the repeat phases by one of this count (driver kept).
+};
+void applyOverrides(Scenario& scenario, const ScenarioOverrides& overrides);
 
 /// Reads a POSE mapping ({xyz, rpy_deg}).
 SE3 readPose(const YamlReader& pose);

@@ -75,19 +75,29 @@ class WarthogPlant : public Plant {
   Time step_;
 };
 
-struct Owned {
-  worlds::WorldDescription world;
-  std::unique_ptr<sensors::RayCaster> caster;
-};
-
 }  // namespace
 
-TeachRig buildTeachRig(const Scenario& sc) {
-  auto owned = std::make_shared<Owned>();
-  owned->world = loadWorldFile(sc.world_file);
-  owned->caster = sensors::makeEmbreeScene(owned->world);
-  const worlds::WorldDescription& world = owned->world;
-  const sensors::RayCaster& caster = *owned->caster;
+SimWorld::~SimWorld() = default;
+
+std::shared_ptr<SimWorld> buildSimWorld(worlds::WorldDescription world) {
+  auto w = std::make_shared<SimWorld>();
+  w->world = std::move(world);
+  w->caster = sensors::makeEmbreeScene(w->world);
+  return w;
+}
+
+std::shared_ptr<SimWorld> buildSimWorld(const Scenario& sc) { return buildSimWorld(loadWorldFile(sc.world_file)); }
+
+SE3 startPose(const worlds::WorldDescription& world) {
+  const SE2& s = world.start_pose;
+  const double z = world.terrain.nx > 0 ? world.terrain.height(s.x(), s.y()) : 0.0;
+  return SE3(SO3::rotZ(s.theta()), Vec3(s.x(), s.y(), z));
+}
+
+TeachRig buildRig(const Scenario& sc, std::shared_ptr<SimWorld> sim_world, std::uint64_t seed,
+                  const SE3& T_world_start) {
+  const worlds::WorldDescription& world = sim_world->world;
+  const sensors::RayCaster& caster = *sim_world->caster;
 
   TeachRig rig;
   rig.world = &world;
@@ -97,16 +107,17 @@ TeachRig buildTeachRig(const Scenario& sc) {
   // then runs on one thread (the model's output does not depend on its thread count).
   if (workers > 1 && !sc.modules.radar_threads_set) radar.threads = 1;
   for (int i = 0; i < workers; ++i) {
-    rig.radars.push_back(std::make_unique<RadarAdapter>(radar, caster, world, sc.seed));
+    rig.radars.push_back(std::make_unique<RadarAdapter>(radar, caster, world, seed));
   }
   rig.T_robot_radar = sc.modules.radar.T_robot_radar;
-  rig.gyro = std::make_unique<GyroAdapter>(sc.modules.gyro, sc.seed);
-  rig.gps = std::make_unique<GpsAdapter>(sc.modules.gps, sc.seed, [&caster, &world](const Vec3& p) {
+  rig.gyro = std::make_unique<GyroAdapter>(sc.modules.gyro, seed);
+  rig.gps = std::make_unique<GpsAdapter>(sc.modules.gps, seed, [&caster, &world](const Vec3& p) {
     return sensors::skyBlocked(caster, world, p);
   });
-  const SE2& s = world.start_pose;
-  const double z = world.terrain.nx > 0 ? world.terrain.height(s.x(), s.y()) : 0.0;
-  const SE3 start(SO3::rotZ(s.theta()), Vec3(s.x(), s.y(), z));
+  // The terrain height under the start, whatever pose the caller asked for.
+  SE3 start = T_world_start;
+  const Vec3 p = start.translation();
+  if (world.terrain.nx > 0) start = SE3(start.rotation(), Vec3(p.x(), p.y(), world.terrain.height(p.x(), p.y())));
   if (sc.vehicle_model == VehicleModel::kWarthog) {
     rig.plant = std::make_unique<WarthogPlant>(world, sc.modules.warthog, start);
   } else {
@@ -114,9 +125,14 @@ TeachRig buildTeachRig(const Scenario& sc) {
         sc.kinematic, start, [&world](double x, double y) { return world.terrain.nx > 0 ? world.terrain.height(x, y) : 0.0; });
   }
   rig.png = [](const std::filesystem::path& file, const RadarScan& scan) { sensors::writeBoreasPng(file, scan); };
-  rig.owned = owned;
+  rig.owned = sim_world;
   return rig;
 }
 
+TeachRig buildTeachRig(const Scenario& sc) {
+  std::shared_ptr<SimWorld> world = buildSimWorld(sc);
+  const SE3 start = startPose(world->world);
+  return buildRig(sc, std::move(world), sc.seed, start);
+}
 
 }  // namespace rtr::sim

@@ -5,9 +5,34 @@
 // the RTK GPS with the canopy sky test, and the vehicle (Bullet Warthog or the kinematic stand-in).
 #include "sim/teach_dataset.hpp"
 
+namespace rtr::sensors {
+class RayCaster;
+}
+
 namespace rtr::sim {
 
-/// Loads the world and builds every model; throws ConfigError for bad world files or configs.
+/// The world of a run and its ray-casting scene, shared by every phase's models.
+struct SimWorld {
+  worlds::WorldDescription world;
+  std::unique_ptr<sensors::RayCaster> caster;
+  ~SimWorld();
+};
+
+/// Loads the scenario's world file and builds the Embree scene (ConfigError for bad files).
+std::shared_ptr<SimWorld> buildSimWorld(const Scenario& scenario);
+/// A world already in memory (e.g. changed by a fault) with its Embree scene.
+std::shared_ptr<SimWorld> buildSimWorld(worlds::WorldDescription world);
+
+/// The world's start pose on the terrain (route start, heading along the route).
+SE3 startPose(const worlds::WorldDescription& world);
+
+/// The models of one phase in `world`: every stochastic model seeded with `seed`, the vehicle at
+/// `T_world_start`.
+TeachRig buildRig(const Scenario& scenario, std::shared_ptr<SimWorld> world, std::uint64_t seed,
+                  const SE3& T_world_start);
+
+/// Loads the world and builds every model for the teach; throws ConfigError for bad world files
+/// or configs.
 TeachRig buildTeachRig(const Scenario& scenario);
 
 }  // namespace rtr::sim

@@ -169,7 +169,8 @@ void Navigator::onRadar(const RadarScan& scan) {
                      status_.state != NavigatorState::kHalted)) {
     return;
   }
-  const PointCloud points = extractor_.extract(scan);
+  last_points_ = extractor_.extract(scan);
+  const PointCloud& points = last_points_;
   const odometry::OdometryResult odo = odometry_->onRadar(points, scan.stamp);
   status_.last_odometry = odo;
   if (odo.status == odometry::OdometryStatus::kOutOfOrder) return;
@@ -234,12 +235,16 @@ void Navigator::halt(HaltReason reason) {
   ++status_.halts;
 }
 
-VelocityCommand Navigator::command(Time t) {
-  VelocityCommand stop_cmd;
-  stop_cmd.stamp = t;
+void Navigator::update(Time t) {
   if (status_.state == NavigatorState::kRepeat || status_.state == NavigatorState::kHalted) {
     applyReadyLocalizations(t);
   }
+}
+
+VelocityCommand Navigator::command(Time t) {
+  VelocityCommand stop_cmd;
+  stop_cmd.stamp = t;
+  update(t);
   // No command before the first localization is usable: the initial guess alone never drives.
   if (status_.state != NavigatorState::kRepeat || !odometry_ || !odometry_->initialized() ||
       !T_teach_robot_loc_) {

@@ -121,6 +121,11 @@ class Navigator {
   void onGyro(const GyroSample& sample);
   /// The velocity command at time t (call every control period; (0, 0) unless repeating).
   VelocityCommand command(Time t);
+  /// Applies the localization results that are ready by t without solving the MPC (command() does
+  /// this too): for a repeat driven by someone else, where the stack only localizes.
+  void update(Time t);
+  /// The points extracted from the last radar scan (radar frame, per-point azimuth stamps).
+  const PointCloud& lastPoints() const { return last_points_; }
 
   NavigatorStatus status() const { return status_; }
   NavigatorState state() const { return status_.state; }
@@ -162,6 +167,7 @@ class Navigator {
   std::optional<Time> last_solve_;
   VelocityCommand last_command_;
   std::optional<control::MpcResult> last_mpc_;
+  PointCloud last_points_;
   NavigatorStatus status_;
 };
 

@@ -1,0 +1,174 @@
+#include "sim/scoring.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace rtr::sim {
+
+LateralReference::LateralReference(std::vector<std::vector<Vec2>> polylines) {
+  for (const auto& line : polylines) {
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      const Vec2 d = line[i] - line[i - 1];
+      if (d.squaredNorm() < 1e-12) continue;  // a robot at rest repeats its position
+      segments_.push_back({line[i - 1], d, d.squaredNorm()});
+    }
+  }
+}
+
+std::optional<double> LateralReference::lateralError(const Vec2& p) const {
+  if (segments_.empty()) return std::nullopt;
+  double best = std::numeric_limits<double>::infinity();
+  double signed_best = 0.0;
+  for (const Segment& s : segments_) {
+    const Vec2 ap = p - s.a;
+    const double u = std::clamp(ap.dot(s.d) / s.len2, 0.0, 1.0);
+    const double dist2 = (ap - u * s.d).squaredNorm();
+    if (dist2 < best) {
+      best = dist2;
+      const double cross = s.d.x() * ap.y() - s.d.y() * ap.x();
+      signed_best = std::copysign(std::sqrt(dist2), cross);
+    }
+  }
+  return signed_best;
+}
+
+ErrorStats errorStats(const std::vector<double>& errors) {
+  ErrorStats s;
+  s.samples = static_cast<int>(errors.size());
+  if (errors.empty()) return s;
+  double sum2 = 0.0;
+  for (double e : errors) {
+    sum2 += e * e;
+    s.max_m = std::max(s.max_m, std::abs(e));
+  }
+  s.rmse_m = std::sqrt(sum2 / static_cast<double>(errors.size()));
+  return s;
+}
+
+double RepeatScore::autonomyRate() const {
+  return distance_m > 0.0 ? std::clamp(autonomous_distance_m / distance_m, 0.0, 1.0) : 0.0;
+}
+
+RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
+  RepeatScore all;
+  all.completed = !repeats.empty();
+  for (const RepeatScore& r : repeats) {
+    all.gt_errors.insert(all.gt_errors.end(), r.gt_errors.begin(), r.gt_errors.end());
+    all.gps_errors.insert(all.gps_errors.end(), r.gps_errors.begin(), r.gps_errors.end());
+    all.est_errors.insert(all.est_errors.end(), r.est_errors.begin(), r.est_errors.end());
+    all.distance_m += r.distance_m;
+    all.autonomous_distance_m += r.autonomous_distance_m;
+    all.interventions += r.interventions;
+    all.sim_time_s += r.sim_time_s;
+    all.wall_time_s += r.wall_time_s;
+    all.completed = all.completed && r.completed;
+  }
+  all.outcome = all.completed ? "completed" : "incomplete";
+  return all;
+}
+
+namespace {
+
+// Metres rounded to 0.1 mm and rates to 1e-6: the JSON stays readable and diffs stay meaningful.
+double round4(double v) { return std::round(v * 1e4) / 1e4; }
+double round6(double v) { return std::round(v * 1e6) / 1e6; }
+
+nlohmann::json statsOrNull(const ErrorStats& s, bool rmse) {
+  if (s.samples == 0) return nullptr;
+  return round4(rmse ? s.rmse_m : s.max_m);
+}
+
+nlohmann::json scoreJson(const RepeatScore& r) {
+  nlohmann::json j;
+  if (r.index > 0) j["index"] = r.index;
+  const ErrorStats gt = r.gt(), gps = r.gps(), est = r.est();
+  j["gt_lateral_rmse_m"] = statsOrNull(gt, true);
+  j["gt_lateral_max_m"] = statsOrNull(gt, false);
+  j["gps_lateral_rmse_m"] = statsOrNull(gps, true);
+  j["gps_lateral_max_m"] = statsOrNull(gps, false);
+  j["est_lateral_rmse_m"] = statsOrNull(est, true);
+  j["est_lateral_max_m"] = statsOrNull(est, false);
+  j["gt_samples"] = gt.samples;
+  j["gps_samples"] = gps.samples;
+  j["est_samples"] = est.samples;
+  j["autonomy_rate"] = round6(r.autonomyRate());
+  j["interventions"] = r.interventions;
+  j["distance_m"] = round4(r.distance_m);
+  j["sim_time_s"] = round4(r.sim_time_s);
+  j["completed"] = r.completed;
+  j["outcome"] = r.outcome;
+  return j;
+}
+
+nlohmann::json timingJson(const RepeatScore& r) {
+  nlohmann::json j;
+  if (r.index > 0) j["index"] = r.index;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0.0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  return j;
+}
+
+std::string cell(const ErrorStats& s) {
+  if (s.samples == 0) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3f / %.3f", s.rmse_m, s.max_m);
+  return buf;
+}
+
+std::string row(const std::string& label, const RepeatScore& r) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " | %.1f | %.1f%% | %d | ", r.distance_m, 100.0 * r.autonomyRate(),
+                r.interventions);
+  return "| " + label + " | " + cell(r.gt()) + " | " + cell(r.gps()) + " | " + cell(r.est()) + buf +
+         (r.completed ? "yes" : "no (" + r.outcome + ")") + " |\n";
+}
+
+}  // namespace
+
+nlohmann::json metricsJson(const RunInfo& info, const std::vector<RepeatScore>& repeats) {
+  const RepeatScore all = poolScores(repeats);
+  nlohmann::json j;
+  j["scenario"] = info.scenario;
+  j["world"] = info.world;
+  j["route_length_m"] = round4(info.route_length_m);
+  j["seed"] = info.seed;
+  j["software_version"] = info.software_version;
+  j["teach"] = {{"distance_m", round4(info.teach_distance_m)},
+                {"sim_time_s", round4(info.teach_sim_time_s)},
+                {"vertices", info.teach_vertices},
+                {"map_bytes", info.map_bytes}};
+  j["summary"] = scoreJson(all);
+  j["summary"]["repeats"] = static_cast<int>(repeats.size());
+  j["repeats"] = nlohmann::json::array();
+  nlohmann::json timing_repeats = nlohmann::json::array();
+  for (const RepeatScore& r : repeats) {
+    j["repeats"].push_back(scoreJson(r));
+    timing_repeats.push_back(timingJson(r));
+  }
+  // Wall-clock figures vary run to run: kept apart so everything else compares byte for byte.
+  nlohmann::json timing_summary = timingJson(all);
+  timing_summary["teach_wall_time_s"] = info.teach_wall_time_s;
+  timing_summary["teach_real_time_factor"] =
+      info.teach_wall_time_s > 0.0 ? info.teach_sim_time_s / info.teach_wall_time_s : 0.0;
+  j["timing"] = {{"summary", timing_summary}, {"repeats", timing_repeats}};
+  return j;
+}
+
+std::string metricsTable(const RunInfo& info, const std::vector<RepeatScore>& repeats) {
+  char title[160];
+  std::snprintf(title, sizeof title, "%s (%.0f m taught of a %.0f m route), seed %llu",
+                info.scenario.c_str(), info.teach_distance_m, info.route_length_m,
+                static_cast<unsigned long long>(info.seed));
+  std::string t = std::string("### ") + title + "\n\n";
+  t += "Lateral path-tracking error, RMSE / max (m), as in the field paper (REFERENCE.md §5).\n\n";
+  t += "| Repeat | Ground truth | GPS-measured | T&R-estimated | Distance (m) | Autonomy | "
+       "Interventions | Completed |\n";
+  t += "|---|---|---|---|---|---|---|---|\n";
+  for (const RepeatScore& r : repeats) t += row(std::to_string(r.index), r);
+  if (repeats.size() > 1) t += row("all", poolScores(repeats));
+  return t;
+}
+
+}  // namespace rtr::sim

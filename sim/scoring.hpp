@@ -1,0 +1,81 @@
+#pragma once
+// Path-tracking scores as the field paper reports them (REFERENCE.md §5). The lateral error of a
+// position is its perpendicular distance to the closest discrete teach-path segment, signed (left of
+// the direction of travel positive). Three kinds, each against its own teach path:
+//   - ground truth: the repeat's true base_link positions vs. the teach's true positions;
+//   - GPS-measured: RTK antenna fixes of the repeat vs. those of the teach (only fixed fixes, and a
+//     teach segment only joins fixes less than `max_gap_s` apart, so an outage is not bridged);
+//   - T&R-estimated: the stack's own lateral error from each localization (what it believes).
+// RMSE and maximum are over the samples of a repeat; the summary pools every repeat's samples.
+// Autonomy rate = distance driven by the Navigator / total repeat distance.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "autonomy/common/se2.hpp"
+
+namespace rtr::sim {
+
+/// A teach path: polylines of positions (m, world frame); several when it has gaps.
+class LateralReference {
+ public:
+  LateralReference() = default;
+  /// One polyline per element; polylines of fewer than 2 points are ignored.
+  explicit LateralReference(std::vector<std::vector<Vec2>> polylines);
+  bool empty() const { return segments_.empty(); }
+  /// Signed distance of p to the closest segment (left +); nullopt when the path is empty.
+  std::optional<double> lateralError(const Vec2& p) const;
+
+ private:
+  struct Segment {
+    Vec2 a, d;       // start and direction (b - a)
+    double len2 = 0.0;
+  };
+  std::vector<Segment> segments_;
+};
+
+struct ErrorStats {
+  int samples = 0;
+  double rmse_m = 0.0;
+  double max_m = 0.0;   ///< Largest |error|.
+};
+ErrorStats errorStats(const std::vector<double>& errors);
+
+/// The scores of one repeat (or of all of them pooled).
+struct RepeatScore {
+  int index = 0;                 ///< 1-based; 0 for the summary.
+  std::vector<double> gt_errors, gps_errors, est_errors;  ///< Signed samples (m).
+  double distance_m = 0.0;
+  double autonomous_distance_m = 0.0;
+  int interventions = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  bool completed = false;        ///< Reached the end of the path.
+  std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
+
+  ErrorStats gt() const { return errorStats(gt_errors); }
+  ErrorStats gps() const { return errorStats(gps_errors); }
+  ErrorStats est() const { return errorStats(est_errors); }
+  double autonomyRate() const;
+};
+
+/// All repeats pooled: samples concatenated, distances, times and interventions summed.
+RepeatScore poolScores(const std::vector<RepeatScore>& repeats);
+
+struct RunInfo {
+  std::string scenario, world, software_version;
+  double route_length_m = 0.0;
+  std::uint64_t seed = 0;
+  double teach_distance_m = 0.0, teach_sim_time_s = 0.0, teach_wall_time_s = 0.0;
+  int teach_vertices = 0;
+  std::uintmax_t map_bytes = 0;
+};
+
+/// metrics.json (layout in sim/README.md): deterministic except the `timing` section.
+nlohmann::json metricsJson(const RunInfo& info, const std::vector<RepeatScore>& repeats);
+/// table.md: the field paper's layout, one row per repeat and an "all" row.
+std::string metricsTable(const RunInfo& info, const std::vector<RepeatScore>& repeats);
+
+}  // namespace rtr::sim
