@@ -92,6 +92,7 @@ Phase readPhase(const YamlReader& r) {
            Range<double>::between(0.5, 100.0));
     r.read("max_interventions", phase.max_interventions, Range<int>::between(0, 1000));
     if (auto f = r.optionalChild("faults")) readFaults(*f, phase.faults);
+    r.read("label", phase.label);
   } else {
     r.fail("kind", "expected teach or repeat, got \"" + kind + "\"");
   }

@@ -20,6 +20,7 @@
 //       start_offset: {x_m, y_m, yaw_deg}  # the robot starts off the teach start (robot frame)
 //       intervention_distance_m: 5     # how far the pilot drives after a halt before handing back
 //       faults: {...}                  # sim/faults.hpp
+//       label: radar dropout           # shown in the table
 //   autonomy: {...}                    # the stack's config overrides (sim/autonomy_config.hpp)
 //   recording: {radar: true, truth_rate_hz: 100, time_origin_us: 1700000000000000}
 //
@@ -57,6 +58,7 @@ struct Phase {
   /// repeat: interventions after which the repeat is abandoned (the route is not repeatable).
   int max_interventions = 20;
   FaultConfig faults;                   ///< repeat: injected faults.
+  std::string label;                    ///< repeat: a name for the table ("radar dropout").
 };
 
 enum class VehicleModel { kWarthog, kKinematic };

@@ -64,6 +64,8 @@ RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
     all.sim_time_s += r.sim_time_s;
     all.wall_time_s += r.wall_time_s;
     all.completed = all.completed && r.completed;
+    all.corridor_breaches += r.corridor_breaches;
+    for (const auto& [name, n] : r.counters) all.counters[name] += n;
   }
   all.outcome = all.completed ? "completed" : "incomplete";
   return all;
@@ -83,6 +85,7 @@ nlohmann::json statsOrNull(const ErrorStats& s, bool rmse) {
 nlohmann::json scoreJson(const RepeatScore& r) {
   nlohmann::json j;
   if (r.index > 0) j["index"] = r.index;
+  if (!r.label.empty()) j["label"] = r.label;
   const ErrorStats gt = r.gt(), gps = r.gps(), est = r.est();
   j["gt_lateral_rmse_m"] = statsOrNull(gt, true);
   j["gt_lateral_max_m"] = statsOrNull(gt, false);
@@ -99,6 +102,8 @@ nlohmann::json scoreJson(const RepeatScore& r) {
   j["sim_time_s"] = round4(r.sim_time_s);
   j["completed"] = r.completed;
   j["outcome"] = r.outcome;
+  j["corridor_breaches"] = r.corridor_breaches;
+  j["counters"] = r.counters;
   return j;
 }
 
@@ -166,7 +171,9 @@ std::string metricsTable(const RunInfo& info, const std::vector<RepeatScore>& re
   t += "| Repeat | Ground truth | GPS-measured | T&R-estimated | Distance (m) | Autonomy | "
        "Interventions | Completed |\n";
   t += "|---|---|---|---|---|---|---|---|\n";
-  for (const RepeatScore& r : repeats) t += row(std::to_string(r.index), r);
+  for (const RepeatScore& r : repeats) {
+    t += row(r.label.empty() ? std::to_string(r.index) : std::to_string(r.index) + " (" + r.label + ")", r);
+  }
   if (repeats.size() > 1) t += row("all", poolScores(repeats));
   return t;
 }

@@ -8,6 +8,7 @@
 //   - T&R-estimated: the stack's own lateral error from each localization (what it believes).
 // RMSE and maximum are over the samples of a repeat; the summary pools every repeat's samples.
 // Autonomy rate = distance driven by the Navigator / total repeat distance.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ ErrorStats errorStats(const std::vector<double>& errors);
 /// The scores of one repeat (or of all of them pooled).
 struct RepeatScore {
   int index = 0;                 ///< 1-based; 0 for the summary.
+  std::string label;             ///< The repeat phase's label (may be empty).
   std::vector<double> gt_errors, gps_errors, est_errors;  ///< Signed samples (m).
   double distance_m = 0.0;
   double autonomous_distance_m = 0.0;
@@ -54,6 +56,11 @@ struct RepeatScore {
   double wall_time_s = 0.0;
   bool completed = false;        ///< Reached the end of the path.
   std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
+  /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving (not
+  /// halted): the safety figure of the fault scenarios (must be 0).
+  int corridor_breaches = 0;
+  /// Event counts (injected faults, halts, localization failures, rejected commands...).
+  std::map<std::string, int> counters;
 
   ErrorStats gt() const { return errorStats(gt_errors); }
   ErrorStats gps() const { return errorStats(gps_errors); }

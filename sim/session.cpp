@@ -368,7 +368,7 @@ struct References {
 /// Scores a repeat and writes its files. Closed-loop repeats are scored where the Navigator
 /// drives; a pilot-driven repeat (driver: pilot) everywhere.
 RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const RepeatCommander& driver,
-                        const References& ref, bool pilot_all) {
+                        const References& ref, bool pilot_all, double corridor_m) {
   fs::create_directories(dir);
   RepeatScore score;
   auto scored = [pilot_all](Driver d) { return pilot_all || d == Driver::kNavigator; };
@@ -385,6 +385,7 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
         if (scored(r.driver)) score.autonomous_distance_m += d;
       }
       if (e && scored(r.driver)) score.gt_errors.push_back(*e);
+      if (e && r.driver == Driver::kNavigator && std::abs(*e) > corridor_m + 0.1) ++score.corridor_breaches;
       std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f,%.4f,%.5f,%.4f,%s,%s\n", r.t_s, r.p.x(),
                     r.p.y(), r.p.z(), r.yaw, r.v, optionalNumber(e).c_str(), driverName(r.driver));
       out << line;
@@ -578,9 +579,26 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
         return session;
       }
       if (sc.recording.points) checkWritten(points, dir / "points.csv");
-      RepeatScore score = scoreRepeat(dir, rec, driver, refs, phase.driver == sim::RepeatDriver::kPilot);
+      RepeatScore score = scoreRepeat(dir, rec, driver, refs, phase.driver == sim::RepeatDriver::kPilot,
+                                      sc.navigator.mpc.model.corridor_m);
+      const navigation::NavigatorStatus st = nav.status();
+      const FaultCounts& fc = faulty.counts();
+      score.counters = {{"halts", st.halts},
+                        {"localization_failures", st.localization_failures},
+                        {"odometry_failures", st.odometry_failures},
+                        {"mpc_failures", st.mpc_failures},
+                        {"scans_received", st.scans},
+                        {"rejected_commands", r.final_state.rejected_commands},
+                        {"collisions", r.final_state.collisions},
+                        {"fault_radar_dropped", fc.radar_dropped},
+                        {"fault_radar_corrupted", fc.radar_corrupted},
+                        {"fault_gyro_dropped", fc.gyro_dropped},
+                        {"fault_gyro_biased", fc.gyro_biased},
+                        {"fault_gps_blocked", gps.blocked()},
+                        {"fault_nan_commands", commands.injected()}};
       if (r.status == RunStatus::kTimeLimit) score.outcome = "time_limit";
       score.index = k;
+      score.label = phase.label;
       score.sim_time_s = r.sim_time.seconds();
       score.wall_time_s = secondsSince(phase_start);
       session.repeats.push_back(std::move(score));
