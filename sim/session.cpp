@@ -166,6 +166,7 @@ class RepeatCommander : public CommandSource {
 
   VelocityCommand closedLoop(Time t) {
     if (driver_ == Driver::kPilot) {
+      nav_.update(t);  // the halted stack keeps localizing while the pilot drives
       VelocityCommand c = pilot_->command(t);
       if (!pilot_->done()) return c;
       if (pilot_->stuck()) {

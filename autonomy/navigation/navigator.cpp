@@ -104,8 +104,10 @@ void Navigator::startRepeat(const std::filesystem::path& map_path, const SE3& T_
 
 void Navigator::resumeRepeat() {
   if (status_.state != NavigatorState::kHalted || !repeat_map_) return;
-  // Restart the localizer at the vertex closest to the current estimate.
-  const SE3 T_teach_robot = estimatedPose(last_command_.stamp);
+  // Restart the localizer at the vertex closest to the current estimate: the latest localization
+  // (it kept running while the robot was driven back) chained with the odometry since.
+  applyReadyLocalizations(last_message_);
+  const SE3 T_teach_robot = estimatedPose(last_message_);
   const auto& vertices = repeat_map_->graph.vertices();
   mapping::VertexId best = 0;
   double best_d = std::numeric_limits<double>::infinity();
@@ -159,11 +161,14 @@ PointCloud Navigator::robotFramePoints(const PointCloud& radar_points, Time stam
 
 void Navigator::onGyro(const GyroSample& sample) {
   ++status_.gyro_samples;
+  last_message_ = std::max(last_message_, sample.stamp);
   if (odometry_) odometry_->onGyro(sample);
 }
 
 void Navigator::onRadar(const RadarScan& scan) {
   ++status_.scans;
+  last_message_ = std::max(last_message_,
+                           scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back());
   if (!odometry_ || (status_.state != NavigatorState::kTeach &&
                      status_.state != NavigatorState::kRepeat &&
                      status_.state != NavigatorState::kHalted)) {

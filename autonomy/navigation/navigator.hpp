@@ -112,7 +112,9 @@ class Navigator {
   /// Starts a repeat of the map at `map_path`; the robot is at the teach start (vertex 0) with
   /// T_vertex0_robot (identity by default) as the localizer's initial guess.
   void startRepeat(const std::filesystem::path& map_path, const SE3& T_vertex0_robot = SE3());
-  /// After a halt, once the robot is back near the path: resumes the repeat (MPC warm start reset).
+  /// After a halt, once the robot is back near the path: resumes the repeat (MPC warm start reset)
+  /// from the pose estimated at the latest message received (the localizer kept tracking while
+  /// the robot was driven back).
   void resumeRepeat();
   /// Leaves any state for kIdle (an open teach is finished first).
   void stop();
@@ -168,6 +170,7 @@ class Navigator {
   VelocityCommand last_command_;
   std::optional<control::MpcResult> last_mpc_;
   PointCloud last_points_;
+  Time last_message_;  // stamp of the latest gyro sample or radar scan
   NavigatorStatus status_;
 };
 

@@ -14,3 +14,11 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(dataset.${route} PROPERTIES LABELS long)
 endforeach()
+rtr_add_test(closed_loop_scenario_test SOURCES closed_loop_scenario_test.cpp DEPS rtr_sim
+  LABELS scenario)
+foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
+  add_test(NAME run.${route}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(run.${route} PROPERTIES LABELS long TIMEOUT 7200)
+endforeach()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # rtr dataset / rtr run as a user runs them: bad scenarios fail with exit 1 and their exact
-# file:line:column message; rtr run validates the scenario, then says the repeat phase is missing.
+# file:line:column message, before anything is simulated or written.
 set -u
 rtr=$1
 fail=0
@@ -23,8 +23,12 @@ expect "negative speed" 1 "rtr: error: $d/bad_negative_speed.yaml:6:7: phases[0]
   "$rtr" dataset $d/bad_negative_speed.yaml -o "$tmp/c"
 expect "run validates" 1 "rtr: error: $d/bad_negative_speed.yaml:6:7: phases[0].pilot.speed_mps: must be > 0 m/s, got -0.5" \
   "$rtr" run $d/bad_negative_speed.yaml
-expect "run: repeat not implemented" 1 "rtr: error: scenarios/parking_loop.yaml: the closed-loop repeat phase is not implemented yet (the scenario is valid; 'rtr dataset scenarios/parking_loop.yaml -o DIR' records its teach drive)" \
-  "$rtr" run scenarios/parking_loop.yaml
+expect "run: bad repeat driver" 1 "rtr: error: $d/bad_repeat_driver.yaml:6:5: phases[1].driver: expected navigator or pilot, got \"autopilot\"" \
+  "$rtr" run $d/bad_repeat_driver.yaml -o "$tmp/d"
+expect "run: bad fault probability" 1 "rtr: error: $d/bad_fault_probability.yaml:7:7: phases[1].faults.radar_drop_probability: must be <= 1, got 1.5" \
+  "$rtr" run $d/bad_fault_probability.yaml -o "$tmp/e"
+expect "run: unknown autonomy key" 1 "rtr: error: $d/bad_autonomy_key.yaml:5:29: autonomy.mpc.weights.headng: unknown key (known here: dv, dw, heading, position, v, w)" \
+  "$rtr" run $d/bad_autonomy_key.yaml -o "$tmp/f"
 "$rtr" dataset scenarios/ci/short_teach.yaml >/dev/null 2>&1
 [[ $? == 2 ]] && echo "ok: -o is required (exit 2)" || { echo "FAIL: missing -o is not a usage error"; fail=1; }
 for f in "$tmp"/*; do [[ -e $f ]] && { echo "FAIL: left behind: $f"; fail=1; }; done
