@@ -176,10 +176,18 @@ SE3 readPose(const YamlReader& r) {
              Vec3(xyz[0], xyz[1], xyz[2]));
 }
 
-Scenario loadScenario(const std::filesystem::path& file) {
-  const YamlReader root = YamlReader::loadFile(file);
+Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::string>& sets) {
+  YamlReader root = YamlReader::loadFile(file);
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError(s, "expected KEY=VALUE (e.g. autonomy.detector.bfar_b=300)", "--set");
+    }
+    root.set(s.substr(0, eq), s.substr(eq + 1));
+  }
   Scenario sc;
   sc.file = file;
+  sc.sets = sets;
   sc.name = file.stem().string();
   root.read("name", sc.name);
 

@@ -75,6 +75,7 @@ struct RecordingConfig {
 
 struct Scenario {
   std::filesystem::path file;
+  std::vector<std::string> sets;      ///< The KEY=VALUE overrides applied (`--set`).
   std::string name;
   std::filesystem::path world_file;   ///< Absolute.
   std::uint64_t seed = 0;
@@ -96,8 +97,9 @@ struct Scenario {
   int repeatCount() const;
 };
 
-/// Loads and validates a scenario file (throws ConfigError with file:line:column).
-Scenario loadScenario(const std::filesystem::path& file);
+/// Loads and validates a scenario file (throws ConfigError with file:line:column). `sets` are
+/// KEY=VALUE overrides of any key (YamlReader::set) applied before reading (`rtr run --set`).
+Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::string>& sets = {});
 /// Command-line overrides of a loaded scenario (`rtr run --seed --repeats`).
 struct ScenarioOverrides {
   std::optional<std::uint64_t> seed;

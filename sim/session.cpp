@@ -16,6 +16,7 @@
 #include "sim/pilot.hpp"
 #include "sim/route_path.hpp"
 #include "sim/sensor_suite.hpp"
+#include "sim/yaml_reader.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -311,7 +312,12 @@ std::string optionalNumber(const std::optional<double>& v) {
 /// The scenario as run: the file's keys with the world made absolute and the CLI overrides (seed,
 /// repeat count) applied, so `rtr run RUN_DIR/scenario.yaml` runs the same session again.
 void writeResolvedScenario(const Scenario& sc, const fs::path& file) {
-  YAML::Node root = YAML::LoadFile(sc.file.string());
+  YamlReader reader = YamlReader::loadFile(sc.file);
+  for (const std::string& kv : sc.sets) {
+    const auto eq = kv.find('=');
+    reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  YAML::Node root = YAML::Clone(reader.node());
   root["world"] = sc.world_file.string();
   root["seed"] = sc.seed;
   if (root["phases"].size() == sc.phases.size()) {

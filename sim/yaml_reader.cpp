@@ -1,7 +1,10 @@
 #include "sim/yaml_reader.hpp"
 
 #include <fstream>
+#include <optional>
 #include <sstream>
+
+#include "autonomy/common/config_error.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -34,6 +37,56 @@ YamlReader YamlReader::loadString(const std::string& text, const std::string& fi
     throw ConfigError("", "expected a mapping of keys at the top level", mark(file_label, root.Mark()));
   }
   return YamlReader(std::move(state), root, "");
+}
+
+void YamlReader::set(const std::string& key_path, const std::string& value) {
+  const std::string where = "--set " + key_path;
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(key_path, "YAML syntax error in the value: " + e.msg, where);
+  }
+  YAML::Node cur = node_;
+  std::stringstream parts(key_path);
+  std::vector<std::string> names;
+  for (std::string part; std::getline(parts, part, '.');) names.push_back(part);
+  if (names.empty()) throw ConfigError(key_path, "empty key", where);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::string name = names[i];
+    std::optional<std::size_t> index;
+    if (const auto open = name.find('['); open != std::string::npos) {
+      const auto close = name.find(']', open);
+      if (close != name.size() - 1) throw ConfigError(key_path, "expected name[index]", where);
+      try {
+        index = std::stoul(name.substr(open + 1, close - open - 1));
+      } catch (const std::exception&) {
+        throw ConfigError(key_path, "bad list index in \"" + name + "\"", where);
+      }
+      name = name.substr(0, open);
+    }
+    if (name.empty() || !cur.IsMap()) throw ConfigError(key_path, "\"" + name + "\" is not inside a mapping", where);
+    const bool last = i + 1 == names.size();
+    if (last && !index) {
+      cur[name] = parsed;
+      return;
+    }
+    if (!cur[name]) cur[name] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[name];
+    if (index) {
+      if (!next.IsSequence() || *index >= next.size()) {
+        throw ConfigError(key_path, "\"" + name + "\" has no item " + std::to_string(*index), where);
+      }
+      if (last) {
+        next[*index] = parsed;
+        return;
+      }
+      YAML::Node item = next[*index];
+      cur.reset(item);
+    } else {
+      cur.reset(next);
+    }
+  }
 }
 
 YamlReader YamlReader::loadFile(const std::filesystem::path& path) {

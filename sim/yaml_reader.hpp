@@ -36,6 +36,12 @@ class YamlReader {
   /// Parses text labelled `file_label` in messages (for tests and embedded defaults).
   static YamlReader loadString(const std::string& text, const std::string& file_label);
 
+  /// Sets `key_path` (dotted, list items as `name[i]`: "autonomy.detector.bfar_b",
+  /// "phases[1].count") to `value` parsed as YAML, creating mappings on the way: the command line's
+  /// `--set KEY=VALUE`, applied to the root before anything is read. Errors of an overridden value
+  /// then name its key path. Throws ConfigError for a path through a non-mapping or a bad index.
+  void set(const std::string& key_path, const std::string& value);
+
   bool has(std::string_view key) const;
   std::vector<std::string> keys() const;
 

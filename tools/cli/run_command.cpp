@@ -40,6 +40,8 @@ class RunCommand : public Command {
     app.add_option("--repeats", repeats_, "number of repeats (replaces the scenario's repeat count)")
         ->check(CLI::Range(0, 100));
     app.add_option("--seed", seed_, "scenario seed (replaces the scenario's seed)");
+    app.add_option("--set", sets_, "override any scenario key: KEY=VALUE, e.g. "
+                   "autonomy.detector.bfar_b=300 or autonomy.mpc.weights.position=20 (repeatable)");
     app.add_option("-o,--output", output_, "run directory (default runs/<scenario>/<UTC time>)");
     app.add_flag("--force", force_, "replace the run directory if it exists");
     app.add_flag("--json", json_, "print metrics.json on stdout instead of the table");
@@ -50,7 +52,7 @@ class RunCommand : public Command {
 
   int run() override {
     if (!std::filesystem::exists(scenario_)) throw CommandFailure(scenario_ + ": scenario file not found");
-    sim::Scenario scenario = sim::loadScenario(scenario_);  // file:line:column errors
+    sim::Scenario scenario = sim::loadScenario(scenario_, sets_);  // file:line:column errors
     sim::ScenarioOverrides overrides;
     if (seed_) overrides.seed = *seed_;
     if (repeats_) overrides.repeats = *repeats_;
@@ -121,6 +123,7 @@ class RunCommand : public Command {
   }
 
   std::string scenario_, output_;
+  std::vector<std::string> sets_;
   std::optional<int> repeats_;
   std::optional<std::uint64_t> seed_;
   bool force_ = false, json_ = false, progress_ = false, quiet_ = false;
