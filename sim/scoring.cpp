@@ -7,31 +7,25 @@
 
 namespace rtr::sim {
 
-LateralReference::LateralReference(std::vector<std::vector<Vec2>> polylines) {
+LateralReference::LateralReference(const std::vector<std::vector<Vec2>>& polylines) {
   for (const auto& line : polylines) {
-    for (std::size_t i = 1; i < line.size(); ++i) {
-      const Vec2 d = line[i] - line[i - 1];
-      if (d.squaredNorm() < 1e-12) continue;  // a robot at rest repeats its position
-      segments_.push_back({line[i - 1], d, d.squaredNorm()});
+    // A robot at rest repeats its position: zero-length segments carry no direction.
+    std::vector<Vec2> distinct;
+    for (const Vec2& p : line) {
+      if (distinct.empty() || (p - distinct.back()).squaredNorm() > 1e-12) distinct.push_back(p);
     }
+    if (distinct.size() >= 2) paths_.emplace_back(std::move(distinct));
   }
 }
 
 std::optional<double> LateralReference::lateralError(const Vec2& p) const {
-  if (segments_.empty()) return std::nullopt;
-  double best = std::numeric_limits<double>::infinity();
-  double signed_best = 0.0;
-  for (const Segment& s : segments_) {
-    const Vec2 ap = p - s.a;
-    const double u = std::clamp(ap.dot(s.d) / s.len2, 0.0, 1.0);
-    const double dist2 = (ap - u * s.d).squaredNorm();
-    if (dist2 < best) {
-      best = dist2;
-      const double cross = s.d.x() * ap.y() - s.d.y() * ap.x();
-      signed_best = std::copysign(std::sqrt(dist2), cross);
-    }
+  std::optional<mapping::PathProjection> best;
+  for (const mapping::TeachPath& path : paths_) {
+    const mapping::PathProjection proj = path.project(p);
+    if (!best || proj.distance_m < best->distance_m) best = proj;
   }
-  return signed_best;
+  if (!best) return std::nullopt;
+  return best->lateral_m;
 }
 
 ErrorStats errorStats(const std::vector<double>& errors) {

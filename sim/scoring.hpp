@@ -16,25 +16,24 @@
 #include <nlohmann/json.hpp>
 
 #include "autonomy/common/se2.hpp"
+#include "autonomy/mapping/teach_path.hpp"
 
 namespace rtr::sim {
 
-/// A teach path: polylines of positions (m, world frame); several when it has gaps.
+/// A teach path: polylines of positions (m, world frame); several when it has gaps. Each is a
+/// mapping::TeachPath, the stack's own definition of the lateral error, so the simulator scores
+/// exactly what the stack estimates.
 class LateralReference {
  public:
   LateralReference() = default;
-  /// One polyline per element; polylines of fewer than 2 points are ignored.
-  explicit LateralReference(std::vector<std::vector<Vec2>> polylines);
-  bool empty() const { return segments_.empty(); }
-  /// Signed distance of p to the closest segment (left +); nullopt when the path is empty.
+  /// One polyline per element; polylines of fewer than 2 distinct points are ignored.
+  explicit LateralReference(const std::vector<std::vector<Vec2>>& polylines);
+  bool empty() const { return paths_.empty(); }
+  /// Signed perpendicular distance of p to the closest segment (left +); nullopt when empty.
   std::optional<double> lateralError(const Vec2& p) const;
 
  private:
-  struct Segment {
-    Vec2 a, d;       // start and direction (b - a)
-    double len2 = 0.0;
-  };
-  std::vector<Segment> segments_;
+  std::vector<mapping::TeachPath> paths_;
 };
 
 struct ErrorStats {
@@ -56,8 +55,8 @@ struct RepeatScore {
   double wall_time_s = 0.0;
   bool completed = false;        ///< Reached the end of the path.
   std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
-  /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving (not
-  /// halted): the safety figure of the fault scenarios (must be 0).
+  /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving the robot
+  /// (moving, not halted): the safety figure of the fault scenarios (must be 0).
   int corridor_breaches = 0;
   /// Event counts (injected faults, halts, localization failures, rejected commands...).
   std::map<std::string, int> counters;

@@ -392,7 +392,12 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
         if (scored(r.driver)) score.autonomous_distance_m += d;
       }
       if (e && scored(r.driver)) score.gt_errors.push_back(*e);
-      if (e && r.driver == Driver::kNavigator && std::abs(*e) > corridor_m + 0.1) ++score.corridor_breaches;
+      // Leaving the corridor while the Navigator drives; a robot standing where it was put (a
+      // start off the path, before the halt) has not left anything.
+      if (e && r.driver == Driver::kNavigator && std::abs(r.v) > 0.05 &&
+          std::abs(*e) > corridor_m + 0.1) {
+        ++score.corridor_breaches;
+      }
       std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f,%.4f,%.5f,%.4f,%s,%s\n", r.t_s, r.p.x(),
                     r.p.y(), r.p.z(), r.yaw, r.v, optionalNumber(e).c_str(), driverName(r.driver));
       out << line;

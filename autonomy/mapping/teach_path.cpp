@@ -41,6 +41,7 @@ PathProjection TeachPath::project(const Vec2& p, int first, int last) const {
   if (n_seg == 0) {
     out.segment = 0;
     out.lateral_m = (p - positions_[0]).norm();
+    out.distance_m = out.lateral_m;
     return out;
   }
   first = std::clamp(first, 0, n_seg - 1);
@@ -60,6 +61,7 @@ PathProjection TeachPath::project(const Vec2& p, int first, int last) const {
       // with (p - a); equal to the clamped distance whenever the foot lies on the segment.
       out.lateral_m = len > 0.0 ? (ab.x() * (p - a).y() - ab.y() * (p - a).x()) / len : (p - a).norm();
       out.along_m = arclength_[k] + t * len;
+      out.distance_m = std::sqrt(d2);
     }
   }
   return out;

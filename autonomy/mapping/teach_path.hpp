@@ -14,6 +14,7 @@ struct PathProjection {
   int segment = -1;        ///< Segment k joins vertices k and k+1; -1 for an empty path.
   double lateral_m = 0.0;  ///< Signed perpendicular distance (left positive).
   double along_m = 0.0;    ///< Arclength of the foot point from the path start (m).
+  double distance_m = 0.0; ///< Distance to the closest point of the segment (clamped foot, m).
 };
 
 class TeachPath {
