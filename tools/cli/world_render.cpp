@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -43,8 +44,8 @@ std::array<unsigned char, 3> materialColor(const std::string& name) {
           static_cast<unsigned char>(64 + ((h >> 16) & 127))};
 }
 
-void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
-                 const MapOptions& opt) {
+MapGeoref writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
+                      const MapOptions& opt) {
   const Eigen::AlignedBox2d& b = world.bounds;
   double scale = opt.px_per_m;
   scale = std::min(scale, opt.max_px / std::max(b.sizes().x(), b.sizes().y()));
@@ -136,6 +137,19 @@ void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::p
   if (!cv::imwrite(path.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw CommandFailure(path.string() + ": cannot write the picture");
   }
+  return MapGeoref{b.min().x(), b.max().y(), scale, W, H};
+}
+
+void writeMapGeoref(const MapGeoref& g, const std::filesystem::path& json) {
+  nlohmann::ordered_json j;
+  j["x_min_m"] = g.x_min_m;
+  j["y_max_m"] = g.y_max_m;
+  j["px_per_m"] = g.px_per_m;
+  j["width_px"] = g.width_px;
+  j["height_px"] = g.height_px;
+  std::ofstream out(json);
+  out << j.dump(2) << '\n';
+  if (!out) throw CommandFailure(json.string() + ": cannot write the map georeference");
 }
 
 void writeObj(const worlds::WorldDescription& world, const std::filesystem::path& path, int step) {

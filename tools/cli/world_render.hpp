@@ -19,9 +19,24 @@ struct MapOptions {
   bool legend = true;
 };
 
-/// Writes a top-down PNG; throws CommandFailure when the file cannot be written.
-void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
-                 const MapOptions& options);
+/// Where a map picture lies in the world (x east, y north, metres): pixel column
+/// u = (x - x_min_m) * px_per_m, row v = (y_max_m - y) * px_per_m (row 0 at the top).
+struct MapGeoref {
+  double x_min_m = 0.0;
+  double y_max_m = 0.0;
+  double px_per_m = 1.0;
+  int width_px = 0;
+  int height_px = 0;
+};
+
+/// Writes a top-down PNG of the world's bounds and returns its georeference; throws
+/// CommandFailure when the file cannot be written.
+MapGeoref writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
+                      const MapOptions& options);
+
+/// Writes the georeference as the run directory's world_map.json:
+/// {"x_min_m", "y_max_m", "px_per_m", "width_px", "height_px"} in that order.
+void writeMapGeoref(const MapGeoref& georef, const std::filesystem::path& json);
 
 /// Writes path (.obj) and the .mtl beside it. terrain_step: one terrain vertex every N cells.
 void writeObj(const worlds::WorldDescription& world, const std::filesystem::path& path,

@@ -1,4 +1,4 @@
-// rtr world show WORLD.yaml -o map.png: a top-down picture of a world (tools/cli/world_render.hpp).
+// rtr world show WORLD.yaml -o map.png [--georef map.json]: a top-down picture of a world (tools/cli/world_render.hpp).
 #include <iostream>
 
 #include "sim/world_file.hpp"
@@ -18,17 +18,22 @@ class WorldShowCommand : public Command {
     app.add_option("--max-px", options_.max_px, "cap of the longest side (pixels)")
         ->check(CLI::PositiveNumber)->capture_default_str();
     app.add_flag("!--no-legend", options_.legend, "leave out the material legend");
+    app.add_option("--georef", georef_, "also write the picture's georeference (JSON, as world_map.json of a run)");
   }
 
   int run() override {
     const auto world = sim::loadWorldFile(world_);
-    writeMapPng(world, output_, options_);
+    const MapGeoref georef = writeMapPng(world, output_, options_);
     std::cerr << "wrote " << output_ << "\n";
+    if (!georef_.empty()) {
+      writeMapGeoref(georef, georef_);
+      std::cerr << "wrote " << georef_ << "\n";
+    }
     return 0;
   }
 
  private:
-  std::string world_, output_;
+  std::string world_, output_, georef_;
   MapOptions options_;
 };
 
