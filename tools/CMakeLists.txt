@@ -18,3 +18,7 @@ add_dependencies(rtr rtr_version_stamp)
 target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_tools_eval CLI11::CLI11
   nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 set_target_properties(rtr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# `rtr report` runs tools/report/report.py from this source tree. Defined for that one file only: a
+# worktree-specific define on every file would defeat the compiler cache shared between checkouts.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/report.cpp PROPERTIES
+  COMPILE_DEFINITIONS RTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
