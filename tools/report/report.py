@@ -153,7 +153,7 @@ def abs_errors(run, kind):
 def save_png(fig, path):
     """Writes the figure next to its final name first, so a failed run never leaves a valid-looking file."""
     partial = path.with_name(path.name + ".partial")
-    fig.savefig(partial, format="png", dpi=100, metadata=PNG_METADATA)
+    fig.savefig(partial, format="png", dpi=100, bbox_inches="tight", pad_inches=0.1, metadata=PNG_METADATA)
     plt.close(fig)
     os.replace(partial, path)
 
@@ -312,10 +312,11 @@ def runs_list(runs, out_dir):
     for r in runs:
         m = r["metrics"]
         where = os.path.relpath(r["dir"], out_dir)
+        where = "this directory" if where == "." else f"<code>{html.escape(where)}</code>"
         items.append(f"<li><b>{html.escape(r['label'])}</b>: world {html.escape(str(m.get('world', '?')))}, "
                      f"seed {html.escape(str(m.get('seed', '?')))}, "
                      f"rtr {html.escape(str(m.get('software_version', '?')))}, "
-                     f"run directory <code>{html.escape(where)}</code></li>")
+                     f"run directory {where}</li>")
     return "<ul>" + "".join(items) + "</ul>"
 
 
