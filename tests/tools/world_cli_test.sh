@@ -24,6 +24,8 @@ keys=$(grep -o '"[a-z_]*"' "$out/map.json" | tr -d '"' | tr '\n' ' ')
 [[ $keys == "x_min_m y_max_m px_per_m width_px height_px " ]] || { echo "FAIL: georef keys '$keys'"; fail=1; }
 grep -q "\"width_px\": ${size% *}," "$out/map.json" && grep -q "\"height_px\": ${size#* }$" "$out/map.json" \
   || { echo "FAIL: georef size vs PNG $size: $(cat "$out/map.json")"; fail=1; }
+"$rtr" world show "$world" -o "$out/bare.png" --no-route --no-legend 2>/dev/null; check "world show --no-route" 0 $?
+! cmp -s "$out/map.png" "$out/bare.png" || { echo "FAIL: --no-route drew the same picture"; fail=1; }
 "$rtr" world export "$world" -o "$out/w.obj" --terrain-step 8 2>/dev/null; check "world export" 0 $?
 grep -q "^mtllib w.mtl" "$out/w.obj" && grep -q "^o grass/tall_grass" "$out/w.obj" && grep -q "^newmtl tall_grass" "$out/w.mtl" \
   || { echo "FAIL: OBJ/MTL content"; fail=1; }

@@ -102,19 +102,21 @@ MapGeoref writeMapPng(const worlds::WorldDescription& world, const std::filesyst
   }
 
   // Route coloured by clearance (red < 0.3 m, orange < 1 m, yellow beyond), start as an arrow.
-  const auto& pts = world.route.points;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    const auto& q = pts[(k + 1) % pts.size()];
-    const double cl = k < world.route.clearance_m.size() ? world.route.clearance_m[k] : 10.0;
-    const cv::Scalar col = cl < 0.3 ? cv::Scalar(30, 30, 230) : cl < 1.0 ? cv::Scalar(0, 140, 255) : cv::Scalar(0, 230, 255);
-    cv::line(img, toPx(pts[k].x(), pts[k].y()), toPx(q.x(), q.y()), col, 2, cv::LINE_AA);
+  if (opt.route) {
+    const auto& pts = world.route.points;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const auto& q = pts[(k + 1) % pts.size()];
+      const double cl = k < world.route.clearance_m.size() ? world.route.clearance_m[k] : 10.0;
+      const cv::Scalar col = cl < 0.3 ? cv::Scalar(30, 30, 230) : cl < 1.0 ? cv::Scalar(0, 140, 255) : cv::Scalar(0, 230, 255);
+      cv::line(img, toPx(pts[k].x(), pts[k].y()), toPx(q.x(), q.y()), col, 2, cv::LINE_AA);
+    }
+    const auto s = toPx(world.start_pose.x(), world.start_pose.y());
+    const double th = world.start_pose.theta();
+    const auto tip = toPx(world.start_pose.x() + 8 * std::cos(th), world.start_pose.y() + 8 * std::sin(th));
+    cv::circle(img, s, 6, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
+    cv::circle(img, s, 6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::arrowedLine(img, s, tip, cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.35);
   }
-  const auto s = toPx(world.start_pose.x(), world.start_pose.y());
-  const double th = world.start_pose.theta();
-  const auto tip = toPx(world.start_pose.x() + 8 * std::cos(th), world.start_pose.y() + 8 * std::sin(th));
-  cv::circle(img, s, 6, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
-  cv::circle(img, s, 6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::arrowedLine(img, s, tip, cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.35);
 
   char title[200];
   std::snprintf(title, sizeof title, "%s  route %.0f m  (%.0f x %.0f m, 10 m bar)", world.name.c_str(),

@@ -17,6 +17,9 @@ struct MapOptions {
   double px_per_m = 4.0;   ///< Picture scale; the longest side is capped at max_px.
   int max_px = 1400;
   bool legend = true;
+  /// The route coloured by clearance and the start arrow; off for a background on which other
+  /// paths are drawn (a run's world_map.png under the lateral-error map of the report).
+  bool route = true;
 };
 
 /// Where a map picture lies in the world (x east, y north, metres): pixel column

@@ -18,6 +18,7 @@ class WorldShowCommand : public Command {
     app.add_option("--max-px", options_.max_px, "cap of the longest side (pixels)")
         ->check(CLI::PositiveNumber)->capture_default_str();
     app.add_flag("!--no-legend", options_.legend, "leave out the material legend");
+    app.add_flag("!--no-route", options_.route, "leave out the route and the start pose");
     app.add_option("--georef", georef_, "also write the picture's georeference (JSON, as world_map.json of a run)");
   }
 
