@@ -26,12 +26,13 @@ for f in "$out"/a/figures/*.png; do
 done
 html=$out/a/report.html
 # Rows of the metrics table (values of tests/data/runs/tiny_run/metrics.json, rounded for display):
-# repeat 1, repeat 2 and "all", then the teach and timing tables and the figures.
-for cell in '<td class="t">1</td><td>0.047</td><td>0.080</td><td>0.048</td><td>0.089</td><td>0.016</td><td>0.027</td><td>100.0 %</td><td>0</td><td>18.6</td><td>12.5</td><td>yes</td>' \
-            '<td class="t">2</td><td>0.095</td><td>0.300</td><td>0.099</td><td>0.306</td><td>0.032</td><td>0.099</td><td>86.2 %</td><td>1</td>' \
-            '<tr class="all"><td class="t">tiny_loop</td><td class="t">all</td><td>0.075</td><td>0.300</td><td>0.077</td><td>0.306</td><td>0.025</td><td>0.099</td><td>93.0 %</td><td>1</td><td>37.5</td><td>25.0</td>' \
+# repeat 1, repeat 2 (labelled) and "all", then the events, teach and timing tables and the figures.
+for cell in '<td class="t" rowspan="3">tiny_loop</td><td class="t">1</td><td>0.047</td><td>0.080</td><td>0.048</td><td>0.089</td><td>0.016</td><td>0.027</td><td>100.0 %</td><td>0</td><td>0</td><td>18.6</td><td>12.5</td><td>yes</td>' \
+            '<td class="t">2 (bulge)</td><td>0.038</td><td>0.149</td><td>0.040</td><td>0.138</td><td>0.011</td><td>0.038</td><td>86.2 %</td><td>1</td>' \
+            '<tr class="all"><td class="t">all</td><td>0.043</td><td>0.149</td><td>0.045</td><td>0.138</td><td>0.014</td><td>0.038</td><td>93.0 %</td><td>1</td><td>0</td><td>37.5</td><td>25.0</td><td>yes</td>' \
+            '<td class="t">fault_gps_blocked</td><td>0</td><td>10</td><td>10</td>' \
             '<td>18.7</td><td>18.7</td><td>12.5</td><td>38</td><td>120.6</td>' \
-            '<td class="t">2</td><td>5.0</td><td>2.50</td>' \
+            '<td class="t">repeat 2</td><td>5.0</td><td>2.50</td>' \
             '<img src="figures/lateral_error_map_tiny_loop.png"' '<img src="figures/lateral_error_box.png"'; do
   grep -qF -- "$cell" "$html" || { echo "FAIL: report.html lacks $cell"; fail=1; }
 done

@@ -130,20 +130,35 @@ def load_run(run_dir):
         d = f"repeat_{rep['index']}"
         run["repeats"].append({
             "index": rep["index"],
-            "truth": read_csv(run_dir, f"{d}/truth.csv", ("x_m", "y_m", "gt_lateral_m"), ("driver",)),
-            "gps": read_csv(run_dir, f"{d}/gps.csv", ("gps_lateral_m",)),
-            "est": read_csv(run_dir, f"{d}/estimate.csv", ("est_lateral_m",)),
+            "truth": read_csv(run_dir, f"{d}/truth.csv", ("t_s", "x_m", "y_m", "gt_lateral_m"), ("driver",)),
+            "gps": read_csv(run_dir, f"{d}/gps.csv", ("t_s", "gps_lateral_m")),
+            "est": read_csv(run_dir, f"{d}/estimate.csv", ("t_s", "est_lateral_m"), ("localization",)),
         })
     return run
 
 
-def abs_errors(run, kind):
-    """|lateral error| samples of every repeat of a run (GPS only where RTK had a fix)."""
-    column = {"gt": ("truth", "gt_lateral_m"), "gps": ("gps", "gps_lateral_m"),
-              "est": ("est", "est_lateral_m")}[kind]
-    values = [r[column[0]][column[1]] for r in run["repeats"]]
-    values = np.abs(np.concatenate(values)) if values else np.array([])
-    return values[~np.isnan(values)]
+def scored_errors(run, kind):
+    """|lateral error| samples of every repeat as the metrics count them (sim/session.cpp): rows the
+    Navigator drove (every row of a pilot-driven repeat phase, which has no Navigator row), GPS rows
+    with an RTK fix, estimates that localized."""
+    samples = []
+    for rep in run["repeats"]:
+        truth = rep["truth"]
+        driver = np.array(truth["driver"], dtype=str)
+        counted = driver == "navigator" if (driver == "navigator").any() else np.ones(len(driver), bool)
+        if kind == "gt":
+            values, keep = truth["gt_lateral_m"], counted
+        else:
+            rows = rep[kind]
+            values = rows[f"{kind}_lateral_m"]
+            # Who drove at each row's time: the truth row at or before it.
+            at = np.clip(np.searchsorted(truth["t_s"], rows["t_s"], side="right") - 1, 0, None)
+            keep = counted[at] if len(counted) else np.zeros(len(values), bool)
+            if kind == "est":
+                keep &= np.array(rows["localization"], dtype=str) == "localized"
+        samples.append(np.abs(values[keep]))
+    samples = np.concatenate(samples) if samples else np.array([])
+    return samples[~np.isnan(samples)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -192,11 +207,14 @@ def plot_error_map(run, vmax, path):
                     label=None if name in labelled else label, **style)
             labelled.add(name)
 
-    # Frame the taught route with a margin, inside the world picture.
+    # A square view of the taught route with a margin (a straight teach still shows its
+    # surroundings), kept inside the world picture.
     tx, ty = teach["x_m"], teach["y_m"]
-    margin = max(5.0, 0.1 * max(np.ptp(tx), np.ptp(ty)))
-    ax.set_xlim(max(extent[0], tx.min() - margin), min(extent[1], tx.max() + margin))
-    ax.set_ylim(max(extent[2], ty.min() - margin), min(extent[3], ty.max() + margin))
+    half = 0.5 * max(np.ptp(tx), np.ptp(ty)) + max(5.0, 0.05 * max(np.ptp(tx), np.ptp(ty)))
+    for centre, lo, hi, set_lim in ((0.5 * (tx.min() + tx.max()), extent[0], extent[1], ax.set_xlim),
+                                    (0.5 * (ty.min() + ty.max()), extent[2], extent[3], ax.set_ylim)):
+        a, b = max(lo, centre - half), min(hi, centre + half)
+        set_lim(a, b)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, east)")
     ax.set_ylabel("y (m, north)")
@@ -214,7 +232,7 @@ def plot_error_box(runs, path):
     fig, ax = plt.subplots(figsize=(max(6.0, 1.0 + 2.2 * len(runs)), 5))
     for i, run in enumerate(runs):
         for j, (kind, _, colour) in enumerate(ERROR_KINDS):
-            position, data = 4 * i + j, abs_errors(run, kind)
+            position, data = 4 * i + j, scored_errors(run, kind)
             if len(data) == 0:  # e.g. GPS on a route without any RTK fix
                 ax.text(position, 0.0, "no data", rotation=90, ha="center", va="bottom", fontsize=8)
                 continue
@@ -252,15 +270,26 @@ def metric_cells(m):
     for kind, _, _ in ERROR_KINDS:
         cells += [fmt(m[f"{kind}_lateral_rmse_m"], ".3f"), fmt(m[f"{kind}_lateral_max_m"], ".3f")]
     rate = None if m["autonomy_rate"] is None else 100.0 * m["autonomy_rate"]
-    return cells + [fmt(rate, ".1f", " %"), fmt(m["interventions"], "d"), fmt(m["distance_m"], ".1f"),
-                    fmt(m["sim_time_s"], ".1f"), fmt(m["completed"], "")]
+    completed = fmt(m["completed"], "")
+    if m["completed"] is False and m.get("outcome"):
+        completed += f" ({m['outcome']})"  # stuck, time_limit, ...
+    return cells + [fmt(rate, ".1f", " %"), fmt(m["interventions"], "d"), fmt(m.get("corridor_breaches"), "d"),
+                    fmt(m["distance_m"], ".1f"), fmt(m["sim_time_s"], ".1f"), completed]
 
 
-def row(cells, first_text=2, css=""):
-    """A table row; the first first_text cells are left-aligned text, the rest numbers."""
+def row(cells, first_text=1, css="", lead=""):
+    """A table row; the first first_text cells are left-aligned text, the rest numbers. lead: raw
+    cells in front (a route cell spanning several rows)."""
     tds = "".join(f'<td class="t">{html.escape(str(c))}</td>' if k < first_text else f"<td>{html.escape(c)}</td>"
                   for k, c in enumerate(cells))
-    return f'<tr{css}>{tds}</tr>'
+    return f"<tr{css}>{lead}{tds}</tr>"
+
+
+def route_rows(label, rows):
+    """The rows of one route, its name in a cell spanning them; the last row is the "all" row."""
+    lead = f'<td class="t" rowspan="{len(rows)}">{html.escape(label)}</td>'
+    return [row(cells, css=' class="all"' if k == len(rows) - 1 else "", lead=lead if k == 0 else "")
+            for k, cells in enumerate(rows)]
 
 
 def table(name, head, body):
@@ -270,16 +299,16 @@ def table(name, head, body):
 def metrics_table(runs):
     head = ('<tr><th rowspan="2">Route</th><th rowspan="2">Repeat</th>'
             + "".join(f'<th colspan="2">{html.escape(n)} (m)</th>' for _, n, _ in ERROR_KINDS)
-            + '<th rowspan="2">Autonomy</th><th rowspan="2">Interventions</th>'
+            + '<th rowspan="2">Autonomy</th><th rowspan="2">Interventions</th><th rowspan="2">Corridor breaches</th>'
               '<th rowspan="2">Distance (m)</th><th rowspan="2">Sim time (s)</th>'
               '<th rowspan="2">Completed</th></tr>'
             + "\n<tr>" + "<th>RMSE</th><th>max</th>" * len(ERROR_KINDS) + "</tr>")
     body = []
     for run in runs:
         m = run["metrics"]
-        for rep in m["repeats"]:
-            body.append(row([run["label"], rep["index"]] + metric_cells(rep)))
-        body.append(row([run["label"], "all"] + metric_cells(m["summary"]), css=' class="all"'))
+        rows = [[f"{rep['index']} ({rep['label']})" if rep.get("label") else rep["index"]] + metric_cells(rep)
+                for rep in m["repeats"]]
+        body += route_rows(run["label"], rows + [["all"] + metric_cells(m["summary"])])
     return table("metrics", head, body)
 
 
@@ -287,24 +316,40 @@ def teach_table(runs):
     head = ("<tr><th>Route</th><th>Route length (m)</th><th>Taught distance (m)</th>"
             "<th>Sim time (s)</th><th>Map vertices</th><th>Map size (KiB)</th></tr>")
     body = [row([r["label"], fmt(r["metrics"]["route_length_m"], ".1f"), fmt(t["distance_m"], ".1f"),
-                 fmt(t["sim_time_s"], ".1f"), fmt(t["vertices"], "d"), fmt(t["map_bytes"] / 1024, ".1f")],
-                first_text=1)
+                 fmt(t["sim_time_s"], ".1f"), fmt(t["vertices"], "d"), fmt(t["map_bytes"] / 1024, ".1f")])
             for r in runs for t in [r["metrics"]["teach"]]]
     return table("teach", head, body)
 
 
 def timing_table(runs):
-    head = "<tr><th>Route</th><th>Repeat</th><th>Wall time (s)</th><th>Real-time factor</th></tr>"
+    head = "<tr><th>Route</th><th>Phase</th><th>Wall time (s)</th><th>Real-time factor</th></tr>"
     body = []
     for run in runs:
         timing = run["metrics"]["timing"]
-        for t in timing["repeats"]:
-            body.append(row([run["label"], t.get("index", "?"), fmt(t.get("wall_time_s"), ".1f"),
-                             fmt(t.get("real_time_factor"), ".2f")]))
         s = timing["summary"]
-        body.append(row([run["label"], "all", fmt(s.get("wall_time_s"), ".1f"),
-                         fmt(s.get("real_time_factor"), ".2f")], css=' class="all"'))
+        rows = []
+        if "teach_wall_time_s" in s:
+            rows.append(["teach", fmt(s["teach_wall_time_s"], ".1f"), fmt(s.get("teach_real_time_factor"), ".2f")])
+        rows += [[f"repeat {t.get('index', '?')}", fmt(t.get("wall_time_s"), ".1f"),
+                  fmt(t.get("real_time_factor"), ".2f")] for t in timing["repeats"]]
+        rows.append(["all repeats", fmt(s.get("wall_time_s"), ".1f"), fmt(s.get("real_time_factor"), ".2f")])
+        body += route_rows(run["label"], rows)
     return table("timing", head, body)
+
+
+def events_table(runs):
+    """The event counters of metrics.json (halts, failures, injected faults...), non-zero ones only."""
+    n = max(len(r["metrics"]["repeats"]) for r in runs)
+    head = ("<tr><th>Route</th><th>Event</th>" + "".join(f"<th>repeat {k}</th>" for k in range(1, n + 1))
+            + "<th>all</th></tr>")
+    body = []
+    for run in runs:
+        per_repeat = [rep.get("counters", {}) for rep in run["metrics"]["repeats"]]
+        total = run["metrics"]["summary"].get("counters", {})
+        for name in sorted(k for k, v in total.items() if v):
+            cells = [fmt(c.get(name), "d") for c in per_repeat] + [""] * (n - len(per_repeat))
+            body.append(row([run["label"], name] + cells + [fmt(total[name], "d")], first_text=2))
+    return table("events", head, body) if body else "<p>No event counters recorded.</p>"
 
 
 def runs_list(runs, out_dir):
@@ -321,7 +366,7 @@ def runs_list(runs, out_dir):
 
 
 STYLE = """body { font-family: sans-serif; margin: 24px; color: #222; max-width: 1150px; }
-table { border-collapse: collapse; margin: 8px 0 8px; }
+table { border-collapse: collapse; margin: 8px 0 8px; font-size: 90%; }
 th, td { border: 1px solid #999; padding: 3px 8px; text-align: right; }
 th { background: #dde6f0; text-align: center; }
 td.t { text-align: left; }
@@ -346,11 +391,15 @@ def write_html(runs, figures, out_dir):
 {runs_list(runs, out_dir)}
 <h2>Lateral path-tracking error</h2>
 {metrics_table(runs)}
-<p class="note">Lateral error: distance from the robot to the closest teach-path segment. Ground truth:
-the simulator's true pose against the teach truth path. GPS-measured: RTK positions of the repeat
-against the teach (only while RTK had a fix; n/a without any fix). T&amp;R-estimated: the stack's own
-localization. "all" pools the samples of every repeat. Autonomy: share of the distance the Navigator
-drove (the rest: the pilot's interventions).</p>
+<p class="note">Lateral error: distance from the robot to the closest teach-path segment, counted while
+the Navigator drove. Ground truth: the simulator's true pose against the teach truth path.
+GPS-measured: RTK positions of the repeat against the teach (only with an RTK fix; n/a without any).
+T&amp;R-estimated: the stack's own localization (scans that localized). "all" pools the samples of
+every repeat. Autonomy: share of the distance the Navigator
+drove (the rest: the pilot's interventions). Corridor breaches: ground-truth samples beyond the
+MPC corridor + 0.1 m while the Navigator drove.</p>
+<h2>Events</h2>
+{events_table(runs)}
 <h2>Teach</h2>
 {teach_table(runs)}
 <h2>Timing</h2>
@@ -397,7 +446,8 @@ def main():
     figures_dir.mkdir(parents=True, exist_ok=True)
     # One colour scale for every map of the report, so that routes compare; at least 0.1 m, in
     # 0.05 m steps.
-    worst = max((float(abs_errors(r, "gt").max(initial=0.0)) for r in runs), default=0.0)
+    worst = max((float(np.nanmax(np.abs(rep["truth"]["gt_lateral_m"]), initial=0.0))
+                 for r in runs for rep in r["repeats"]), default=0.0)
     vmax = max(0.1, math.ceil(worst / 0.05) * 0.05)
     figures = []
     for run in runs:
@@ -406,8 +456,10 @@ def main():
         figures.append((name, f"{run['label']}: the repeats' true paths coloured by |lateral error| "
                               f"(ground truth) over the teach path; magenta bands mark the pilot's interventions."))
     plot_error_box(runs, figures_dir / "lateral_error_box.png")
-    figures.append(("lateral_error_box.png", "|lateral error| per route: ground truth, GPS-measured and "
-                                             "T&R-estimated (box: quartiles, whiskers: 1.5 IQR)."))
+    figures.append(("lateral_error_box.png", "|lateral error| per route, the samples the metrics count (the "
+                                             "Navigator driving; GPS with an RTK fix; estimates that localized): "
+                                             "ground truth, GPS-measured and T&R-estimated (box: quartiles, "
+                                             "whiskers: 1.5 IQR)."))
     path = write_html(runs, figures, out_dir)
     print(f"wrote {path} and {len(figures)} figure(s) in {figures_dir}", file=sys.stderr)
 

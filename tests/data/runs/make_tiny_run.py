@@ -85,7 +85,13 @@ def write_world_map():
 
 
 def write_phase(d, lateral, pilot_window, rtk_outage):
-    """One repeat: truth, gps, estimate, commands and points; returns its metrics (K of the contract)."""
+    """One repeat: truth, gps, estimate, commands and points; returns its metrics, counted as
+    sim/session.cpp counts them: samples while the Navigator drove, GPS with an RTK fix, estimates
+    that localized."""
+    def driver_at(t):  # who drove at t: the truth row at or before it
+        row_t = math.floor(t * RATE_HZ + 1e-9) / RATE_HZ
+        return "pilot" if pilot_window[0] <= row_t < pilot_window[1] else "navigator"
+
     truth, gps, est, cmds, pts = [], [], [], [], []
     gt, gps_lat, est_lat = [], [], []
     dist = {"navigator": 0.0, "pilot": 0.0}
@@ -93,29 +99,33 @@ def write_phase(d, lateral, pilot_window, rtk_outage):
     for t in phase_times():
         e = lateral(t)
         x, y, yaw = pose(t, e)
-        driver = "pilot" if pilot_window[0] <= t < pilot_window[1] else "navigator"
+        driver = driver_at(t)
         truth.append([f3(t), f3(x), f3(y), "0.000", f3(yaw), f3(SPEED_MPS), f3(e), driver])
-        gt.append(float(f3(e)))
+        if driver == "navigator":
+            gt.append(float(f3(e)))
         if prev is not None:
             dist[driver] += math.hypot(float(f3(x)) - prev[0], float(f3(y)) - prev[1])
         prev = (float(f3(x)), float(f3(y)))
         # GPS: the antenna is 0.3 m ahead of base_link; its lateral error is off by a small wobble.
         gx, gy = x + 0.3 * math.cos(yaw), y + 0.3 * math.sin(yaw)
         if rtk_outage[0] <= t < rtk_outage[1]:
-            gps.append([f3(t), f3(gx), f3(gy), "1.200", "0", ""])
+            gps.append([f3(t), "", "", "", "0", ""])
         else:
             ge = e + 0.015 * math.sin(7.0 * t)
             gps.append([f3(t), f3(gx), f3(gy), "1.200", "1", f3(ge)])
-            gps_lat.append(float(f3(ge)))
+            if driver == "navigator":
+                gps_lat.append(float(f3(ge)))
         cmds.append([f3(t), f3(SPEED_MPS), f3(SPEED_MPS / RADIUS_M), driver])
     # Radar scans at 4 Hz: the Navigator believes a third of the true error (as in the field).
-    for k in range(int(LOOP_S * SCAN_HZ)):
+    scans = int(LOOP_S * SCAN_HZ)
+    for k in range(scans):
         t = (k + 0.5) / SCAN_HZ
         e_est = lateral(t) / 3.0
         x, y, yaw = pose(t, e_est)
         state = "poor_match" if k % 10 == 9 else "localized"
         est.append([f3(t), f3(x), f3(y), f3(yaw), f3(e_est), state])
-        est_lat.append(float(f3(e_est)))
+        if state == "localized" and driver_at(t) == "navigator":
+            est_lat.append(float(f3(e_est)))
         rx, ry, ryaw = pose(t, lateral(t))
         for tx, ty in TREES:  # the trees in the robot frame at the scan's stamp
             dx, dy = tx - rx, ty - ry
@@ -126,11 +136,14 @@ def write_phase(d, lateral, pilot_window, rtk_outage):
     write_csv(d / "estimate.csv", "t_s,x_m,y_m,yaw_rad,est_lateral_m,localization".split(","), est)
     write_csv(d / "commands.csv", "t_s,v_mps,w_radps,driver".split(","), cmds)
     write_csv(d / "points.csv", "t_s,x_m,y_m".split(","), pts)
+    counters = {"collisions": 0, "fault_gps_blocked": sum(r[4] == "0" for r in gps), "halts": 0,
+                "localization_failures": 0, "scans_received": scans}
     interventions = 1 if pilot_window[1] > pilot_window[0] else 0
-    return samples_metrics(gt, gps_lat, est_lat, dist, float(truth[-1][0]), interventions)
+    return samples_metrics(gt, gps_lat, est_lat, dist, float(truth[-1][0]), interventions, counters)
 
 
-def samples_metrics(gt, gps, est, dist, sim_time_s, interventions):
+def samples_metrics(gt, gps, est, dist, sim_time_s, interventions, counters):
+    """The metrics of metrics.json (sim/scoring.cpp: metres to 0.1 mm, rates to 1e-6)."""
     def rmse(v):
         return round(math.sqrt(sum(e * e for e in v) / len(v)), 4) if v else None
 
@@ -141,16 +154,20 @@ def samples_metrics(gt, gps, est, dist, sim_time_s, interventions):
     return {"gt_lateral_rmse_m": rmse(gt), "gt_lateral_max_m": emax(gt),
             "gps_lateral_rmse_m": rmse(gps), "gps_lateral_max_m": emax(gps),
             "est_lateral_rmse_m": rmse(est), "est_lateral_max_m": emax(est),
-            "autonomy_rate": round(dist["navigator"] / total, 4), "interventions": interventions,
-            "distance_m": round(total, 3), "sim_time_s": round(sim_time_s, 3), "completed": True,
+            "gt_samples": len(gt), "gps_samples": len(gps), "est_samples": len(est),
+            "autonomy_rate": round(dist["navigator"] / total, 6), "interventions": interventions,
+            "distance_m": round(total, 4), "sim_time_s": round(sim_time_s, 4), "completed": True,
+            "outcome": "completed", "corridor_breaches": 0, "counters": counters,
             "_samples": (gt, gps, est, dist)}
 
 
-def timing(wall_s, sim_s):
+def timing(teach_wall_s, teach_sim_s, wall_s, sim_s):
     """Made-up wall-clock times (the one non-deterministic part of a real metrics.json)."""
     def entry(w, s):
         return {"wall_time_s": w, "real_time_factor": round(s / w, 3)}
-    return {"summary": entry(sum(wall_s), sum(sim_s)),
+    summary = {**entry(sum(wall_s), sum(sim_s)), "teach_wall_time_s": teach_wall_s,
+               "teach_real_time_factor": round(teach_sim_s / teach_wall_s, 3)}
+    return {"summary": summary,
             "repeats": [{"index": k + 1, **entry(w, s)} for k, (w, s) in enumerate(zip(wall_s, sim_s))]}
 
 
@@ -174,10 +191,13 @@ def main():
     # "all": the samples of every repeat pooled (not the mean of the per-repeat values).
     pooled = [sum((r["_samples"][i] for r in repeats), []) for i in range(3)]
     dist = {k: sum(r["_samples"][3][k] for r in repeats) for k in ("navigator", "pilot")}
+    counters = {k: sum(r["counters"][k] for r in repeats) for k in repeats[0]["counters"]}
     summary = samples_metrics(*pooled, dist, sum(r["sim_time_s"] for r in repeats),
-                              sum(r["interventions"] for r in repeats))
+                              sum(r["interventions"] for r in repeats), counters)
+    summary["repeats"] = len(repeats)
     for r in repeats + [summary]:
         del r["_samples"]
+    repeats[1] = {"label": "bulge", **repeats[1]}
     metrics = {
         "scenario": "tiny_loop", "world": "tiny_world", "route_length_m": round(teach_dist, 3),
         "seed": 7, "software_version": "0.1.0 (test fixture)",
@@ -185,7 +205,7 @@ def main():
                   "map_bytes": 123456},
         "summary": summary,
         "repeats": [{"index": k + 1, **r} for k, r in enumerate(repeats)],
-        "timing": timing([4.5, 5.0], [r["sim_time_s"] for r in repeats]),
+        "timing": timing(4.0, times[-1], [4.5, 5.0], [r["sim_time_s"] for r in repeats]),
     }
     with open(OUT / "metrics.json", "w") as f:
         json.dump(metrics, f, indent=2)

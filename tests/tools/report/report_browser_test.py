@@ -29,7 +29,7 @@ from PIL import Image
 ROOT = Path(__file__).resolve().parents[3]
 WINDOW = (1200, 2400)  # CSS px at device scale 1: the tiny_run report fits in it
 HEADER_RGB = (0xDD, 0xE6, 0xF0)  # th background in tools/report/report.py
-TABLE_ROWS = {"metrics": 5, "teach": 2, "timing": 4}  # lines of text in the tiny_run tables
+TABLE_ROWS = {"metrics": 5, "events": 3, "teach": 2, "timing": 5}  # text lines of the tiny_run tables
 LAYOUT_SCRIPT = """<script>
 window.addEventListener("load", () => {
   const box = e => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; };
@@ -55,11 +55,13 @@ def chromium(profile, *args):
     return result.stdout
 
 
-def crop(shot, box):
+def crop(shot, box, shift=(0, 0)):
     """The screenshot pixels under a CSS box (Chromium snaps boxes at fractional positions to whole
-    pixels), or None when the box reaches outside the window."""
-    x0, y0, width, height = (round(v) for v in box)
-    if x0 + width > shot.shape[1] or y0 + height > shot.shape[0]:
+    pixels, x.5 usually upwards; shift moves the box by whole pixels), or None when the box reaches
+    outside the window."""
+    x0, y0, width, height = (int(np.floor(v + 0.5)) for v in box)
+    x0, y0 = x0 + shift[0], y0 + shift[1]
+    if x0 < 0 or y0 < 0 or x0 + width > shot.shape[1] or y0 + height > shot.shape[0]:
         return None
     return shot[y0:y0 + height, x0:x0 + width]
 
@@ -68,7 +70,7 @@ def check_table(shot, table, failures):
     name = table["id"]
     region = crop(shot, table["box"])
     if region is None:
-        failures.append(f"table {name}: below the {WINDOW[0]}x{WINDOW[1]} window")
+        failures.append(f"table {name}: reaches outside the {WINDOW[0]}x{WINDOW[1]} window")
         return
     dark = region.max(axis=2) < 110  # text (and borders, thinner)
     text_lines = np.count_nonzero(np.diff(np.concatenate([[0], (dark.sum(axis=1) > 10).astype(int)])) == 1)
@@ -84,7 +86,7 @@ def check_image(shot, image, page_dir, failures):
     src = image["src"]
     region = crop(shot, image["box"])
     if region is None:
-        failures.append(f"{src}: below the {WINDOW[0]}x{WINDOW[1]} window")
+        failures.append(f"{src}: reaches outside the {WINDOW[0]}x{WINDOW[1]} window")
         return
     spread = region.max(axis=2).astype(int) - region.min(axis=2)
     coloured = (spread > 40).mean()  # saturated pixels: terrain, paths, boxes (not grey or white)
@@ -102,10 +104,13 @@ def check_image(shot, image, page_dir, failures):
         failures.append(f"{src}: shown {region.shape[1]}x{region.shape[0]} px, the file is "
                         f"{picture.shape[1]}x{picture.shape[0]}")
         return
-    diff = np.abs(picture.astype(int) - region).max(axis=2)
-    print(f"{src}: {(diff <= 8).mean():.2%} of the pixels within 8 of the PNG's")
-    if (diff <= 8).mean() < 0.99:
-        failures.append(f"{src}: the screenshot differs from the picture ({(diff > 8).mean():.1%} of pixels)")
+    # The best match within a pixel of the box (where exactly a fractional box lands is Chromium's).
+    match = max((np.abs(picture.astype(int) - shifted).max(axis=2) <= 8).mean()
+                for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                for shifted in [crop(shot, image["box"], (dx, dy))] if shifted is not None)
+    print(f"{src}: {match:.2%} of the pixels within 8 of the PNG's")
+    if match < 0.99:
+        failures.append(f"{src}: the screenshot differs from the picture ({1 - match:.1%} of pixels)")
 
 
 def check_page(page, screenshot_out):
