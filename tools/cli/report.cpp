@@ -27,7 +27,8 @@ struct ProcessOutcome {
 /// Runs args[0] (looked up on PATH) with stdout inherited and stderr captured.
 ProcessOutcome runCapturingStderr(const std::vector<std::string>& args) {
   int fds[2];
-  if (::pipe(fds) != 0) throw CommandFailure(std::string("cannot create a pipe: ") + std::strerror(errno));
+  if (::pipe(fds) != 0)
+    throw CommandFailure(std::string("cannot create a pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
@@ -72,25 +73,32 @@ std::string trimmed(std::string s) {
 
 }  // namespace
 
-void writeReport(const std::vector<std::filesystem::path>& run_dirs, const std::filesystem::path& out) {
+void writeReport(const std::vector<std::filesystem::path>& run_dirs,
+                 const std::filesystem::path& out) {
   if (run_dirs.empty()) throw CommandFailure("report: no run directory given");
-  // RTR_SOURCE_DIR: the source tree rtr was built from (a compile definition, tools/CMakeLists.txt).
-  const std::filesystem::path script = std::filesystem::path(RTR_SOURCE_DIR) / "tools/report/report.py";
+  // RTR_SOURCE_DIR: the source tree rtr was built from (a compile definition,
+  // tools/CMakeLists.txt).
+  const std::filesystem::path script =
+      std::filesystem::path(RTR_SOURCE_DIR) / "tools/report/report.py";
   if (!std::filesystem::is_regular_file(script)) {
-    throw CommandFailure(script.string() + ": the report script is missing (rtr runs it from the source tree it was built from)");
+    throw CommandFailure(
+        script.string() +
+        ": the report script is missing (rtr runs it from the source tree it was built from)");
   }
   const std::string python = pythonInterpreter();
   std::vector<std::string> args{python, script.string(), "-o", out.string(), "--"};
   for (const auto& d : run_dirs) args.push_back(d.string());
   const ProcessOutcome outcome = runCapturingStderr(args);
   if (!outcome.started) {
-    throw CommandFailure(python + ": cannot run it (" + std::strerror(outcome.start_error) +
-                         "): the report needs the Debian packages python3 and python3-matplotlib "
-                         "(apt-get install python3-matplotlib), or RTR_PYTHON set to a python3 that has matplotlib");
+    throw CommandFailure(
+        python + ": cannot run it (" + std::strerror(outcome.start_error) +
+        "): the report needs the Debian packages python3 and python3-matplotlib "
+        "(apt-get install python3-matplotlib), or RTR_PYTHON set to a python3 that has matplotlib");
   }
   if (outcome.exit_code != 0) {
     const std::string message = trimmed(outcome.stderr_text);
-    throw CommandFailure(message.empty() ? script.string() + " failed with exit code " + std::to_string(outcome.exit_code)
+    throw CommandFailure(message.empty() ? script.string() + " failed with exit code " +
+                                               std::to_string(outcome.exit_code)
                                          : message);
   }
   std::cerr << outcome.stderr_text;

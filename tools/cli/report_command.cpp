@@ -13,8 +13,10 @@ namespace {
 class ReportCommand : public Command {
  public:
   void configure(CLI::App& app) override {
-    app.add_option("run_dirs", run_dirs_, "run directories written by 'rtr run' (one per route)")->required();
-    app.add_option("-o,--output", output_, "where report.html and figures/ go (default: the run directory, if only one)");
+    app.add_option("run_dirs", run_dirs_, "run directories written by 'rtr run' (one per route)")
+        ->required();
+    app.add_option("-o,--output", output_,
+                   "where report.html and figures/ go (default: the run directory, if only one)");
   }
 
   int run() override {

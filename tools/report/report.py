@@ -10,8 +10,8 @@ directory, when there is only one):
                                             its ground-truth |lateral error|, pilot segments marked
   figures/lateral_error_box.png             |lateral error| per route: ground truth, GPS-measured and
                                             T&R-estimated side by side
-  report.html                               metrics table (one row per repeat and "all"), teach,
-                                            timing, the figures
+  report.html                               metrics table (one row per repeat and "all"), event
+                                            counters, teach, timing, the figures
 A missing or incomplete run directory is an error naming the file and what is missing (exit 1).
 The same inputs give the same bytes: no dates, no software stamp in the PNGs.
 """
@@ -197,9 +197,10 @@ def plot_error_map(run, vmax, path):
         ax.add_collection(segments)
         # Who drove: a wide band under the path where the pilot intervened, squares where halted.
         driver = np.array(t["driver"])
-        for name, label, style in (("pilot", "pilot (intervention)",
-                                    dict(color="magenta", lw=10, alpha=0.45, solid_capstyle="butt")),
-                                   ("halted", "halted", dict(ls="none", marker="s", ms=6, mfc="black", mec="white"))):
+        pilot_band = dict(color="magenta", lw=10, alpha=0.45, solid_capstyle="butt")
+        halted_marks = dict(ls="none", marker="s", ms=6, mfc="black", mec="white")
+        for name, label, style in (("pilot", "pilot (intervention)", pilot_band),
+                                   ("halted", "halted", halted_marks)):
             rows = np.where(driver == name, 1.0, np.nan)  # NaN breaks the line between segments
             if np.isnan(rows).all():
                 continue
@@ -273,15 +274,16 @@ def metric_cells(m):
     completed = fmt(m["completed"], "")
     if m["completed"] is False and m.get("outcome"):
         completed += f" ({m['outcome']})"  # stuck, time_limit, ...
-    return cells + [fmt(rate, ".1f", " %"), fmt(m["interventions"], "d"), fmt(m.get("corridor_breaches"), "d"),
-                    fmt(m["distance_m"], ".1f"), fmt(m["sim_time_s"], ".1f"), completed]
+    return cells + [fmt(rate, ".1f", " %"), fmt(m["interventions"], "d"),
+                    fmt(m.get("corridor_breaches"), "d"), fmt(m["distance_m"], ".1f"),
+                    fmt(m["sim_time_s"], ".1f"), completed]
 
 
 def row(cells, first_text=1, css="", lead=""):
     """A table row; the first first_text cells are left-aligned text, the rest numbers. lead: raw
     cells in front (a route cell spanning several rows)."""
-    tds = "".join(f'<td class="t">{html.escape(str(c))}</td>' if k < first_text else f"<td>{html.escape(c)}</td>"
-                  for k, c in enumerate(cells))
+    tds = "".join(f'<td class="t">{html.escape(str(c))}</td>' if k < first_text
+                  else f"<td>{html.escape(c)}</td>" for k, c in enumerate(cells))
     return f"<tr{css}>{lead}{tds}</tr>"
 
 
@@ -299,9 +301,10 @@ def table(name, head, body):
 def metrics_table(runs):
     head = ('<tr><th rowspan="2">Route</th><th rowspan="2">Repeat</th>'
             + "".join(f'<th colspan="2">{html.escape(n)} (m)</th>' for _, n, _ in ERROR_KINDS)
-            + '<th rowspan="2">Autonomy</th><th rowspan="2">Interventions</th><th rowspan="2">Corridor breaches</th>'
-              '<th rowspan="2">Distance (m)</th><th rowspan="2">Sim time (s)</th>'
-              '<th rowspan="2">Completed</th></tr>'
+            + "".join(f'<th rowspan="2">{name}</th>' for name in (
+                "Autonomy", "Interventions", "Corridor breaches", "Distance (m)", "Sim time (s)",
+                "Completed"))
+            + "</tr>"
             + "\n<tr>" + "<th>RMSE</th><th>max</th>" * len(ERROR_KINDS) + "</tr>")
     body = []
     for run in runs:
@@ -329,7 +332,8 @@ def timing_table(runs):
         s = timing["summary"]
         rows = []
         if "teach_wall_time_s" in s:
-            rows.append(["teach", fmt(s["teach_wall_time_s"], ".1f"), fmt(s.get("teach_real_time_factor"), ".2f")])
+            rows.append(["teach", fmt(s["teach_wall_time_s"], ".1f"),
+                         fmt(s.get("teach_real_time_factor"), ".2f")])
         rows += [[f"repeat {t.get('index', '?')}", fmt(t.get("wall_time_s"), ".1f"),
                   fmt(t.get("real_time_factor"), ".2f")] for t in timing["repeats"]]
         rows.append(["all repeats", fmt(s.get("wall_time_s"), ".1f"), fmt(s.get("real_time_factor"), ".2f")])
@@ -454,12 +458,13 @@ def main():
         name = f"lateral_error_map_{run['label']}.png"
         plot_error_map(run, vmax, figures_dir / name)
         figures.append((name, f"{run['label']}: the repeats' true paths coloured by |lateral error| "
-                              f"(ground truth) over the teach path; magenta bands mark the pilot's interventions."))
+                              "(ground truth) over the teach path; magenta bands mark the pilot's "
+                              "interventions."))
     plot_error_box(runs, figures_dir / "lateral_error_box.png")
-    figures.append(("lateral_error_box.png", "|lateral error| per route, the samples the metrics count (the "
-                                             "Navigator driving; GPS with an RTK fix; estimates that localized): "
-                                             "ground truth, GPS-measured and T&R-estimated (box: quartiles, "
-                                             "whiskers: 1.5 IQR)."))
+    figures.append(("lateral_error_box.png",
+                    "|lateral error| per route, the samples the metrics count (the Navigator driving; "
+                    "GPS with an RTK fix; estimates that localized): ground truth, GPS-measured and "
+                    "T&R-estimated (box: quartiles, whiskers: 1.5 IQR)."))
     path = write_html(runs, figures, out_dir)
     print(f"wrote {path} and {len(figures)} figure(s) in {figures_dir}", file=sys.stderr)
 

@@ -10,7 +10,8 @@ Every number is a closed-form function of time (no randomness), and metrics.json
 values as written to the CSVs, so the files agree with each other.
 
 Not included: map.sqlite (a binary teach map), table.md (the report builds its table from
-metrics.json) and scenario.yaml (its world key must be an absolute path). Usage (Debian's python3 with python3-matplotlib):
+metrics.json) and scenario.yaml (its world key must be an absolute path).
+Usage (Debian's python3 with python3-matplotlib):
   python3 tests/data/runs/make_tiny_run.py        # rewrites tests/data/runs/tiny_run/
 """
 import json
@@ -180,7 +181,8 @@ def main():
     times = phase_times()
     teach = [pose(t, 0.0) for t in times]
     write_csv(OUT / "teach/truth.csv", "t_s,x_m,y_m,z_m,yaw_rad,v_mps".split(","),
-              [[f3(t), f3(x), f3(y), "0.000", f3(yaw), f3(SPEED_MPS)] for t, (x, y, yaw) in zip(times, teach)])
+              [[f3(t), f3(x), f3(y), "0.000", f3(yaw), f3(SPEED_MPS)]
+               for t, (x, y, yaw) in zip(times, teach)])
     write_csv(OUT / "teach/gps.csv", "t_s,x_m,y_m,z_m,rtk_fixed".split(","),
               [[f3(t), f3(x + 0.3 * math.cos(yaw)), f3(y + 0.3 * math.sin(yaw)), "1.200", "1"]
                for t, (x, y, yaw) in zip(times, teach)])

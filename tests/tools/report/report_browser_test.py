@@ -6,12 +6,13 @@ the tables and every figure.
     report_browser_test.py --html RUN_DIR/report.html # check an existing report
     [--screenshot OUT.png]                            # keep the screenshot
 
-How: a copy of the page (beside a copy of its figures/) gets a script that records, once the page has loaded, where each table and
-image is (getBoundingClientRect) in an attribute of <html> (no change to the layout). Chromium dumps
-that DOM and, in a second run at the same window size, takes the screenshot. Then, in the
-screenshot: each table's box has dark text on several lines and its header colour; each image's
-box has the picture's size, many coloured pixels and the pixels of the PNG file itself. A missing
-figure shows as a small broken-image icon and fails. Needs Debian's chromium and python3-pil.
+How: a copy of the page (beside a copy of its figures/) gets a script that records, once the page
+has loaded, where each table and image is (getBoundingClientRect) in an attribute of <html> (no
+change to the layout). Chromium dumps that DOM and, in a second run at the same window size,
+takes the screenshot. Then, in the screenshot: each table's box has dark text on several lines and
+its header colour; each image's box has the picture's size, many coloured pixels and the pixels of
+the PNG file itself. A missing figure shows as a small broken-image icon and fails. Needs Debian's
+chromium and python3-pil.
 """
 import argparse
 import html
