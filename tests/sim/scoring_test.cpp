@@ -17,7 +17,7 @@ TEST(LateralReference, SignedDistanceToClosestSegment) {
 }
 
 TEST(LateralReference, RepeatedPositionsAndEmptyPaths) {
-  EXPECT_FALSE(LateralReference({}).lateralError(Vec2(0, 0)).has_value());
+  EXPECT_FALSE(LateralReference(std::vector<std::vector<Vec2>>{}).lateralError(Vec2(0, 0)).has_value());
   EXPECT_TRUE(LateralReference({{Vec2(1, 1), Vec2(1, 1)}}).empty());
   // A robot standing still at the start repeats its position: no zero-length segment.
   const LateralReference ref({{Vec2(0, 0), Vec2(0, 0), Vec2(0, 0), Vec2(4, 0)}});

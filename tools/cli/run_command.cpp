@@ -13,6 +13,7 @@
 #include "sim/scenario.hpp"
 #include "sim/session.hpp"
 #include "tools/cli/command.hpp"
+#include "tools/cli/report.hpp"
 #include "tools/cli/version.hpp"
 #include "tools/cli/world_render.hpp"
 
@@ -44,6 +45,7 @@ class RunCommand : public Command {
                    "autonomy.detector.bfar_b=300 or autonomy.mpc.weights.position=20 (repeatable)");
     app.add_option("-o,--output", output_, "run directory (default runs/<scenario>/<UTC time>)");
     app.add_flag("--force", force_, "replace the run directory if it exists");
+    app.add_flag("--no-report", no_report_, "skip report.html and its figures (rtr report can make them later)");
     app.add_flag("--json", json_, "print metrics.json on stdout instead of the table");
     auto* progress = app.add_flag("--progress", progress_,
                                   "print progress on stderr even when it is not a terminal");
@@ -65,10 +67,13 @@ class RunCommand : public Command {
     options.stop = &g_stop;
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     if (!quiet_ && (progress_ || tty)) options.progress = progressPrinter(tty);
-    options.before_commit = [](const std::filesystem::path& dir, const worlds::WorldDescription& world) {
+    options.before_commit = [this](const std::filesystem::path& dir, const worlds::WorldDescription& world) {
       MapOptions map;
       map.legend = false;
-      writeMapPng(world, dir / "world_map.png", map);
+      map.route = false;  // the report draws the paths coloured by error over it
+      map.px_per_m = 8.0;
+      writeMapGeoref(writeMapPng(world, dir / "world_map.png", map), dir / "world_map.json");
+      if (!no_report_) writeReport({dir}, dir);  // CommandFailure with the script's message
     };
 
     const auto wall_start = std::chrono::steady_clock::now();
@@ -126,7 +131,7 @@ class RunCommand : public Command {
   std::vector<std::string> sets_;
   std::optional<int> repeats_;
   std::optional<std::uint64_t> seed_;
-  bool force_ = false, json_ = false, progress_ = false, quiet_ = false;
+  bool force_ = false, json_ = false, progress_ = false, quiet_ = false, no_report_ = false;
 };
 
 }  // namespace
