@@ -54,7 +54,7 @@ TEST(ClosedLoop, ShortRepeatIsAutonomousAccurateAndDeterministic) {
                         "repeat_2/truth.csv"}) {
     EXPECT_TRUE(fs::is_regular_file(a / f)) << f;
   }
-  EXPECT_EQ(readFile(a / "repeat_1/truth.csv").substr(0, 57),
+  EXPECT_EQ(readFile(a / "repeat_1/truth.csv").substr(0, 55),
             "t_s,x_m,y_m,z_m,yaw_rad,v_mps,gt_lateral_m,driver\n0.00,");
 
   const nlohmann::json m = readJson(a / "metrics.json");
