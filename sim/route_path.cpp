@@ -78,24 +78,29 @@ double RoutePath::maxCurvatureAhead(double s, double ahead_m) const {
 }
 
 double RoutePath::project(const Eigen::Vector2d& p, double s_hint, double back_m, double ahead_m) const {
-  double best_s = s_hint, best_d2 = std::numeric_limits<double>::infinity();
-  // Walk the segments overlapping the window; on a closed route s stays unwrapped around s_hint.
   const double lo = closed_ ? s_hint - back_m : std::max(0.0, s_hint - back_m);
   const double hi = closed_ ? s_hint + ahead_m : std::min(length_, s_hint + ahead_m);
-  double s = lo;
-  while (s <= hi) {
-    double u;
-    const std::size_t i = segment(s, u);
-    const double seg_start = s - u;  // unwrapped arclength of vertex i
+  // Walk the segments overlapping [lo, hi] by index, from the one holding lo; on a closed route
+  // the arclength stays unwrapped around s_hint. (Stepping by arclength instead stalls when lo
+  // falls within rounding error below a vertex: that segment's end then looks like no progress.)
+  double u;
+  std::size_t i = segment(lo, u);
+  double seg_start = lo - u;  // unwrapped arclength of vertex i
+  const std::size_t segments = pts_.size() - 1;
+  double best_s = s_hint, best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k <= segments && seg_start <= hi; ++k) {
     const Eigen::Vector2d a = pts_[i], d = pts_[i + 1] - pts_[i];
     const double len = s_[i + 1] - s_[i];
     const double tt = std::clamp((p - a).dot(d) / (len * len), 0.0, 1.0);
     const double cand = std::clamp(seg_start + tt * len, lo, hi);
-    const double d2 = (point(cand) - p).squaredNorm();
+    const double local = std::clamp(cand - seg_start, 0.0, len);
+    const double d2 = (a + d * (local / len) - p).squaredNorm();
     if (d2 < best_d2) { best_d2 = d2; best_s = cand; }
-    const double next = seg_start + len;
-    if (next <= s + 1e-9) break;  // end of an open route
-    s = next + 1e-9;
+    seg_start += len;
+    if (++i == segments) {
+      if (!closed_) break;
+      i = 0;
+    }
   }
   return best_s;
 }
