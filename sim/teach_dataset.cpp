@@ -83,6 +83,7 @@ DatasetSummary writeTeachDataset(const Scenario& scenario, TeachRig& rig, const 
   summary.imu_samples = result.gyro_samples;
   summary.distance_m = result.distance_m;
   summary.sim_time_s = result.sim_time.seconds();
+  summary.collisions = result.final_state.collisions;
   if (result.status == RunStatus::kInterrupted) return summary;  // `out` removes the partial dir
   if (pilot != nullptr && pilot->stuck()) {
     const Vec3 at = result.final_state.T_world_robot.translation();

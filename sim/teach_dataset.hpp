@@ -41,6 +41,7 @@ struct DatasetSummary {
   std::int64_t imu_samples = 0;
   double distance_m = 0.0;
   double sim_time_s = 0.0;
+  int collisions = 0;  ///< Collision onsets of the vehicle during the teach.
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
 };

@@ -95,6 +95,7 @@ class DatasetCommand : public Command {
       j["imu_samples"] = summary.imu_samples;
       j["distance_m"] = summary.distance_m;
       j["sim_time_s"] = summary.sim_time_s;
+      j["collisions"] = summary.collisions;
       j["wall_time_s"] = wall_s;
       j["real_time_factor"] = rtf;
       j["setup_time_s"] = setup_s;
