@@ -2,6 +2,9 @@
 # datasets (label long).
 rtr_add_test(teach_dataset_scenario_test SOURCES teach_dataset_scenario_test.cpp DEPS rtr_sim
   LABELS scenario)
+rtr_add_test(route_teach_scenario_test SOURCES route_teach_scenario_test.cpp DEPS rtr_sim
+  LABELS scenario)
+rtr_add_test(route_teach_long_test SOURCES route_teach_long_test.cpp DEPS rtr_sim LABELS long)
 add_test(NAME cli.dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh $<TARGET_FILE:rtr>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.dataset PROPERTIES LABELS unit)
