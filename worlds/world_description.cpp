@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "autonomy/common/config_error.hpp"
 
@@ -47,6 +48,38 @@ MaterialId WorldDescription::materialId(const std::string& name) const {
   std::string known;
   for (const auto& m : materials) known += (known.empty() ? "" : ", ") + m.name;
   throw ConfigError("material", "unknown material '" + name + "' (known: " + known + ")");
+}
+
+bool FrictionPatch::contains(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d d = p - center;
+  if (shape == Shape::kDisc) return d.squaredNorm() <= radius_m * radius_m;
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return std::abs(c * d.x() + s * d.y()) <= half_extents_m.x() &&
+         std::abs(-s * d.x() + c * d.y()) <= half_extents_m.y();
+}
+
+void FrictionPatch::validate() const {
+  const std::string key = "friction_patches" + (name.empty() ? std::string() : "." + name);
+  checkConfig(center.allFinite(), key + ".center", "must be finite");
+  checkConfig(std::isfinite(friction) && friction >= 0.0 && friction <= 2.0, key + ".friction",
+              "must be within [0, 2] (Coulomb coefficient), got " + std::to_string(friction));
+  if (shape == Shape::kDisc) {
+    checkConfig(std::isfinite(radius_m) && radius_m > 0.0, key + ".radius_m",
+                "must be > 0 m, got " + std::to_string(radius_m));
+  } else {
+    checkConfig(half_extents_m.allFinite() && half_extents_m.minCoeff() > 0.0,
+                key + ".half_extents_m", "must be > 0 m along both axes");
+    checkConfig(std::isfinite(yaw_rad), key + ".yaw_rad", "must be finite");
+  }
+}
+
+double WorldDescription::frictionAt(double x, double y) const {
+  const Eigen::Vector2d p(x, y);
+  for (auto it = friction_patches.rbegin(); it != friction_patches.rend(); ++it) {
+    if (it->contains(p)) return it->friction;
+  }
+  const MaterialId id = terrain.materialAt(x, y);
+  return id < materials.size() ? materials[id].friction : Material{}.friction;
 }
 
 std::size_t WorldDescription::triangleCount() const {

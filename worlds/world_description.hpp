@@ -73,6 +73,28 @@ struct Route {
   double length() const;
 };
 
+/// A region of ground whose tyre friction replaces the terrain material's (a wet, icy or oily
+/// patch, injected as a fault after the teach: worlds/world_edits.hpp). A disc of radius_m, or a
+/// rectangle of half extents half_extents_m along its own axes turned by yaw_rad about z, centred
+/// at `center` (world x, y, m). Only the Coulomb friction changes; rolling resistance stays the
+/// material's.
+struct FrictionPatch {
+  enum class Shape : std::uint8_t { kDisc, kRectangle };
+  std::string name;
+  Shape shape = Shape::kDisc;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius_m = 1.0;                                     ///< kDisc.
+  Eigen::Vector2d half_extents_m = Eigen::Vector2d::Ones();  ///< kRectangle, along its axes.
+  double yaw_rad = 0.0;                                      ///< kRectangle orientation.
+  /// Coulomb coefficient of a tyre on the patch. Default 0.1: ice, the peak value of J.Y. Wong,
+  /// "Theory of Ground Vehicles" (4th ed.), Table 1.3 (sliding 0.07; dry asphalt 0.8-0.9).
+  double friction = 0.1;
+
+  bool contains(const Eigen::Vector2d& p) const;
+  /// Throws ConfigError("friction_patches.<field>", ...) for a bad shape size or coefficient.
+  void validate() const;
+};
+
 struct WorldDescription {
   std::string name;
   std::uint64_t seed = 0;
@@ -80,6 +102,8 @@ struct WorldDescription {
   Heightfield terrain;
   std::vector<Mesh> meshes;
   Route route;
+  /// Ground regions with their own tyre friction; where patches overlap the last one counts.
+  std::vector<FrictionPatch> friction_patches;
   SE2 start_pose;                   ///< Robot start on the route (T_world_robot, planar).
   Eigen::AlignedBox2d bounds;       ///< Extent of the world in x, y (m).
   std::uint64_t content_hash = 0;   ///< Hash of all of the above (worlds/world_hash.cpp).
@@ -87,6 +111,9 @@ struct WorldDescription {
   /// Id of the material called `name`; throws ConfigError("material", ...) when unknown.
   MaterialId materialId(const std::string& name) const;
   std::size_t triangleCount() const;
+  /// Coulomb friction of a tyre on the ground at (x, y): the last friction patch containing the
+  /// point, else the terrain material's.
+  double frictionAt(double x, double y) const;
 };
 
 }  // namespace rtr::worlds

@@ -71,6 +71,19 @@ std::uint64_t computeContentHash(const WorldDescription& w) {
   for (const auto& p : w.route.points) h.bytes(p.data(), 2 * sizeof(double));
   h.array(w.route.clearance_m);
   h.value(static_cast<std::uint8_t>(w.route.closed));
+  // Hashed only when present, so that the hashes of worlds without patches stay what they were.
+  if (!w.friction_patches.empty()) {
+    h.value(static_cast<std::uint64_t>(w.friction_patches.size()));
+    for (const auto& f : w.friction_patches) {
+      h.text(f.name);
+      h.value(static_cast<std::uint8_t>(f.shape));
+      h.bytes(f.center.data(), 2 * sizeof(double));
+      h.value(f.radius_m);
+      h.bytes(f.half_extents_m.data(), 2 * sizeof(double));
+      h.value(f.yaw_rad);
+      h.value(f.friction);
+    }
+  }
   h.value(w.start_pose.x());
   h.value(w.start_pose.y());
   h.value(w.start_pose.theta());

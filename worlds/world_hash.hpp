@@ -1,7 +1,8 @@
 #pragma once
 // The content hash of a world: 64-bit FNV-1a over every field of the description (materials,
-// terrain, meshes, route, start pose, bounds; not content_hash itself), in a fixed order and byte
-// layout, so equal worlds hash equal on any run and any thread count.
+// terrain, meshes, route, friction patches when there are any, start pose, bounds; not
+// content_hash itself), in a fixed order and byte layout, so equal worlds hash equal on any run
+// and any thread count.
 #include <cstdint>
 
 #include "worlds/world_description.hpp"
