@@ -65,6 +65,7 @@ struct Warthog::Impl {
       : config((c.validate(), c)),
         terrain(w.terrain),
         materials(w.materials),
+        friction_patches(w.friction_patches),
         tyre(tyreParams(c)),
         controller(c),
         history(Time::fromSeconds(c.history_s), Time::fromSeconds(c.step_s)),
@@ -162,7 +163,8 @@ struct Warthog::Impl {
         const double vx = v_c.dot(x_c), vy = v_c.dot(y_c);
         const double roll_speed = wheel_speed[k] * r;
         const Vec2 slip(vx - roll_speed, vy);
-        const double mu = material.friction * config.friction_scale;
+        const double mu = frictionAt(contact, material) * config.friction_scale;
+        state.ground_friction[k] = mu;
         const TyreForce tf = updateTyre(
             tyre, patch[k], slip, std::max(std::abs(vx), std::abs(roll_speed)), mu * normal, dt);
         fx = tf.force_n.x();
@@ -176,6 +178,7 @@ struct Warthog::Impl {
         const double rolling = -material.rolling_resistance * normal * r * fade;
         wheel_speed[k] += dt / config.wheel_inertia_kgm2 * (torque[k] - fx * r + rolling);
       } else {
+        state.ground_friction[k] = 0.0;
         patch[k] = TyrePatch{};
         wheel_speed[k] += dt / config.wheel_inertia_kgm2 * torque[k];
       }
@@ -227,7 +230,7 @@ struct Warthog::Impl {
       const double normal =
           std::max(0.0, config.belly_stiffness_npm * depth - config.belly_damping_nspm * v.dot(n));
       const Vec3 v_t = v - v.dot(n) * n;
-      const double mu = materialAt(probe).friction * config.friction_scale;
+      const double mu = frictionAt(probe, materialAt(probe)) * config.friction_scale;
       const Vec3 friction = -mu * normal * v_t / std::max(v_t.norm(), kBellySlip_mps);
       body.applyForce(toBt(normal * n + friction), toBt(probe - p_com));
       state.belly_contact = true;
@@ -256,6 +259,15 @@ struct Warthog::Impl {
     return t;
   }
 
+  /// Coulomb coefficient at p: the last friction patch containing p, else the material's.
+  double frictionAt(const Vec3& p, const worlds::Material& material) const {
+    const Vec2 xy = p.head<2>();
+    for (auto it = friction_patches.rbegin(); it != friction_patches.rend(); ++it) {
+      if (it->contains(xy)) return it->friction;
+    }
+    return material.friction;
+  }
+
   const worlds::Material& materialAt(const Vec3& p) const {
     const auto id = terrain.materialAt(p.x(), p.y());
     return id < materials.size() ? materials[id] : default_material;
@@ -264,6 +276,7 @@ struct Warthog::Impl {
   WarthogConfig config;
   worlds::Heightfield terrain;  // for tyre materials (the Bullet shape has its own heights)
   std::vector<worlds::Material> materials;
+  std::vector<worlds::FrictionPatch> friction_patches;
   TyreParams tyre;
   DriveController controller;
   StateHistory history;
@@ -290,6 +303,11 @@ Warthog::~Warthog() = default;
 void Warthog::command(const VelocityCommand& cmd) {
   impl_->controller.command(cmd);
   impl_->state.rejected_commands = impl_->controller.rejectedCommands();
+}
+
+void Warthog::setFrictionPatches(std::vector<worlds::FrictionPatch> patches) {
+  for (const auto& p : patches) p.validate();
+  impl_->friction_patches = std::move(patches);
 }
 
 void Warthog::step() { impl_->step(); }

@@ -10,6 +10,7 @@
 // robot = base_link on the axle plane (REP-103); twists are [v; omega] in the robot frame.
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "autonomy/common/messages.hpp"
 #include "autonomy/common/se3.hpp"
@@ -28,6 +29,9 @@ struct VehicleState {
   std::array<double, kNumWheels> normal_force_n{};     ///< Tyre load; 0 = wheel in the air.
   std::array<bool, kNumWheels> wheel_contact{};        ///< The tyre touches the terrain.
   std::array<bool, kNumWheels> wheel_sliding{};        ///< The friction circle limits the tyre.
+  /// Friction coefficient under each tyre this step (friction patch or material, times
+  /// friction_scale); 0 for a wheel in the air.
+  std::array<double, kNumWheels> ground_friction{};
   std::array<double, 2> rocker_angle_rad{};            ///< Left, right; + = front wheel down.
   bool belly_contact = false;  ///< The body's bottom touches the terrain (high-centred).
   bool in_collision = false;   ///< The body or a wheel touches an obstacle mesh this step.
@@ -49,6 +53,9 @@ class Warthog {
 
   /// New velocity target for the low-level controller (applied at its next 50 Hz tick).
   void command(const VelocityCommand& cmd);
+  /// Replaces the world's friction patches from the next step on (a patch appearing or drying
+  /// up while the robot drives); validated, throws ConfigError.
+  void setFrictionPatches(std::vector<worlds::FrictionPatch> patches);
   /// One physics step of config.step_s.
   void step();
   /// Steps while a whole step fits before `t`.

@@ -4,7 +4,7 @@ rtr_add_test(vehicle_test
   DEPS rtr_vehicle)
 # Whole-robot behaviour on analytic worlds (each case simulates 10-40 s of driving).
 rtr_add_test(vehicle_scenario_test
-  SOURCES warthog_scenario_test.cpp
+  SOURCES warthog_scenario_test.cpp warthog_faults_test.cpp
   DEPS rtr_vehicle
   LABELS scenario)
 # The vehicle subcommands of the rtr command line.

@@ -7,6 +7,7 @@
 #include "autonomy/common/random.hpp"
 #include "sensors/raycast/analytic_scene.hpp"
 #include "sensors/raycast/embree_scene.hpp"
+#include "worlds/world_edits.hpp"
 
 namespace rtr::sensors {
 namespace {
@@ -73,6 +74,34 @@ TEST(EmbreeScene, HitsTerrainAndMeshesWithDistanceNormalAndMaterial) {
   EXPECT_NEAR(h.normal.x(), -1.0, 1e-6);  // facing the ray
   fwd.t_max = 9.0;
   EXPECT_FALSE(scene.intersect(fwd).hit);
+}
+
+TEST(EmbreeScene, SeesABoxAddedAndAnObjectMovedAfterGeneration) {
+  // The fault edits of worlds/world_edits.hpp: a scene built from the edited description has the
+  // new box where it was put and the wall where it was moved to.
+  auto world = testWorld();
+  world.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(-25, -25), Eigen::Vector2d(25, 25));
+  worlds::BoxObstacle box;
+  box.center = Eigen::Vector2d(0.0, 8.0);
+  box.size_m = Eigen::Vector3d(1.0, 2.0, 1.0);
+  box.material = "concrete";
+  worlds::addBoxObstacle(world, box);
+  ASSERT_EQ(worlds::moveObjectsNear(world, Eigen::Vector2d(11.0, 0.0), 1.0, Eigen::Vector2d(4.0, 0.0)), 1);
+  EmbreeScene scene(world);
+  Ray north;
+  north.origin = {0.0, 0.0, 0.5};
+  north.direction = {0, 1, 0};
+  const RayHit b = scene.intersect(north);
+  ASSERT_TRUE(b.hit);
+  EXPECT_NEAR(b.distance_m, 7.0, 1e-4);  // the box's near face at y = 7
+  EXPECT_EQ(b.material, world.materialId("concrete"));
+  EXPECT_NEAR(b.normal.y(), -1.0f, 1e-5f);
+  Ray east;
+  east.origin = {0.0, 0.0, 1.0};
+  east.direction = {1, 0, 0};
+  const RayHit w = scene.intersect(east);
+  ASSERT_TRUE(w.hit);
+  EXPECT_NEAR(w.distance_m, 14.0, 1e-4);  // the wall's face moved from x = 10 to 14
 }
 
 TEST(EmbreeScene, AgreesWithAnalyticSceneOnRandomRays) {
