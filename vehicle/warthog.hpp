@@ -5,7 +5,7 @@
 // the four wheel cylinders, which meets obstacle meshes through Bullet's contact solver), two
 // passive rockers integrated here, and four ray-cast tyres against the btHeightfieldTerrainShape
 // (radial spring-damper normal force, relaxation-length slip forces inside a friction circle with
-// the material's friction, rolling resistance), driven by torque-limited motors with PI speed
+// the ground's friction: a friction patch's or the material's; rolling resistance), driven by torque-limited motors with PI speed
 // loops. Deterministic: fixed step, fixed solver iterations, no threads, no wall clock. Frames:
 // robot = base_link on the axle plane (REP-103); twists are [v; omega] in the robot frame.
 #include <array>
