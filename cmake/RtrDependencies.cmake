@@ -12,6 +12,10 @@ find_package(embree 3 REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(tinyobjloader REQUIRED)
+# Headless OpenGL ES 3 for `rtr render` (tools/render/): libEGL (Mesa's surfaceless platform) and
+# libGLESv2 through glvnd.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLESV2 REQUIRED IMPORTED_TARGET glesv2)
 if(RTR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark QUIET)

@@ -12,9 +12,14 @@ add_custom_target(rtr_version_stamp
 file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
 rtr_add_library(rtr_tools_eval SOURCES ${eval_sources} DEPS rtr_autonomy_common)
 
+# Headless OpenGL rendering of worlds and runs (EGL surfaceless, OpenGL ES 3): `rtr render`.
+file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+rtr_add_library(rtr_render SOURCES ${render_sources}
+  DEPS rtr_sim ${OpenCV_LIBS} PkgConfig::EGL PkgConfig::GLESV2)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rtr ${cli_sources} ${version_cpp})
 add_dependencies(rtr rtr_version_stamp)
-target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_tools_eval CLI11::CLI11
+target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_render rtr_tools_eval CLI11::CLI11
   nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 set_target_properties(rtr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -11,7 +11,6 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "autonomy/common/random.hpp"
 #include "tools/cli/command.hpp"
 
 namespace rtr::cli {
@@ -25,23 +24,6 @@ cv::Vec3b bgr(const std::string& name) {
 }
 
 }  // namespace
-
-std::array<unsigned char, 3> materialColor(const std::string& name) {
-  static const std::map<std::string, std::array<unsigned char, 3>> kColors = {
-      {"asphalt", {92, 92, 98}},        {"gravel", {168, 152, 128}},
-      {"short_grass", {118, 158, 84}},  {"forest_floor", {104, 110, 66}},
-      {"tall_grass", {186, 196, 92}},   {"bark", {96, 62, 36}},
-      {"foliage", {34, 110, 44}},       {"shrub", {66, 128, 60}},
-      {"chain_link_fence", {200, 200, 210}}, {"steel_post", {40, 40, 48}},
-      {"car_metal", {40, 90, 200}},     {"concrete", {196, 184, 170}},
-      {"dome_panels", {230, 230, 240}},
-  };
-  const auto it = kColors.find(name);
-  if (it != kColors.end()) return it->second;
-  const std::uint64_t h = hashName(name);
-  return {static_cast<unsigned char>(64 + (h & 127)), static_cast<unsigned char>(64 + ((h >> 8) & 127)),
-          static_cast<unsigned char>(64 + ((h >> 16) & 127))};
-}
 
 void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
                  const MapOptions& opt) {
@@ -96,7 +78,7 @@ void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::p
       // Vertical faces (walls, fence panels, grass blades) have no area from above: draw the edges.
       cv::polylines(layer, std::vector<cv::Point>(pts, pts + 3), true, cv::Scalar(col[0], col[1], col[2]), 1, cv::LINE_8, 2);
     }
-    const double alpha = mat.vegetation && !mat.collides ? 0.55 : (mat.transmission > 0 ? 0.8 : 1.0);
+    const double alpha = render::materialOpacity(mat);
     cv::addWeighted(layer, alpha, img, 1.0 - alpha, 0.0, img);
   }
 

@@ -6,12 +6,13 @@
 #include <filesystem>
 #include <string>
 
+#include "tools/render/material_colors.hpp"
 #include "worlds/world_description.hpp"
 
 namespace rtr::cli {
 
-/// Display colour of a material (RGB, 0..255); unknown names get a stable hashed colour.
-std::array<unsigned char, 3> materialColor(const std::string& name);
+/// Display colour of a material (tools/render/material_colors.hpp, shared with `rtr render`).
+using render::materialColor;
 
 struct MapOptions {
   double px_per_m = 4.0;   ///< Picture scale; the longest side is capped at max_px.

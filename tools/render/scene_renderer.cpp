@@ -1,0 +1,576 @@
+#include "tools/render/scene_renderer.hpp"
+
+#include <GLES3/gl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "autonomy/common/config_error.hpp"
+#include "tools/render/gl_context.hpp"
+
+namespace rtr::render {
+namespace {
+
+constexpr const char* kLitVertex = R"(#version 300 es
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_view_projection;
+uniform mat4 u_model;
+uniform vec2 u_uv_origin;
+uniform vec2 u_uv_scale;
+out vec3 v_world;
+out vec3 v_normal;
+out vec4 v_color;
+out vec2 v_uv;
+void main() {
+  vec4 world = u_model * vec4(a_position, 1.0);
+  v_world = world.xyz;
+  v_normal = mat3(u_model) * a_normal;
+  v_color = a_color;
+  v_uv = (world.xy - u_uv_origin) * u_uv_scale;
+  gl_Position = u_view_projection * world;
+}
+)";
+
+// u_mode 0: vertex normal and colour; 1: face normal from screen-space derivatives (towards the
+// viewer) and vertex colour; 2: vertex normal and the texture's colour (terrain).
+constexpr const char* kLitFragment = R"(#version 300 es
+precision highp float;
+in vec3 v_world;
+in vec3 v_normal;
+in vec4 v_color;
+in vec2 v_uv;
+uniform int u_mode;
+uniform sampler2D u_texture;
+uniform vec3 u_light;
+uniform float u_ambient;
+uniform float u_diffuse;
+out vec4 frag_color;
+void main() {
+  vec3 n = u_mode == 1 ? normalize(cross(dFdx(v_world), dFdy(v_world))) : normalize(v_normal);
+  vec4 base = u_mode == 2 ? texture(u_texture, v_uv) : v_color;
+  float shade = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
+  frag_color = vec4(base.rgb * shade, base.a);
+}
+)";
+
+constexpr const char* kFlatVertex = R"(#version 300 es
+layout(location = 0) in vec3 a_position;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_view_projection;
+uniform float u_point_size;
+out vec4 v_color;
+void main() {
+  v_color = a_color;
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+  gl_PointSize = u_point_size;
+}
+)";
+
+constexpr const char* kFlatFragment = R"(#version 300 es
+precision mediump float;
+in vec4 v_color;
+out vec4 frag_color;
+void main() { frag_color = v_color; }
+)";
+
+struct TerrainVertex {
+  float position[3];
+  float normal[3];
+};
+
+struct ColorVertex {
+  float position[3];
+  unsigned char color[4];
+};
+
+GLuint compile(GLenum type, const char* source) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {};
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    glDeleteShader(shader);
+    throw RenderUnavailable(std::string("renderer: shader compilation failed: ") + log);
+  }
+  return shader;
+}
+
+GLuint link(const char* vertex, const char* fragment) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment);
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {};
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    glDeleteProgram(program);
+    throw RenderUnavailable(std::string("renderer: shader linking failed: ") + log);
+  }
+  return program;
+}
+
+/// A vertex array with its buffers; `count` indices (or vertices when not indexed).
+struct Drawable {
+  GLuint vao = 0, vbo = 0, ibo = 0;
+  GLsizei count = 0;
+  bool indexed = false;
+
+  void release() {
+    if (ibo) glDeleteBuffers(1, &ibo);
+    if (vbo) glDeleteBuffers(1, &vbo);
+    if (vao) glDeleteVertexArrays(1, &vao);
+    *this = Drawable{};
+  }
+  void create() {
+    if (vao == 0) {
+      glGenVertexArrays(1, &vao);
+      glGenBuffers(1, &vbo);
+    }
+  }
+};
+
+void uploadColorVertices(Drawable& d, const std::vector<ColorVertex>& vertices, const std::vector<GLuint>* indices,
+                         GLenum usage) {
+  d.create();
+  glBindVertexArray(d.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(ColorVertex)),
+               vertices.empty() ? nullptr : vertices.data(), usage);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColorVertex), reinterpret_cast<void*>(offsetof(ColorVertex, position)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ColorVertex), reinterpret_cast<void*>(offsetof(ColorVertex, color)));
+  glDisableVertexAttribArray(1);  // the normal: unused (face normals from derivatives)
+  if (indices != nullptr) {
+    if (d.ibo == 0) glGenBuffers(1, &d.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices->size() * sizeof(GLuint)),
+                 indices->empty() ? nullptr : indices->data(), usage);
+    d.count = static_cast<GLsizei>(indices->size());
+    d.indexed = true;
+  } else {
+    d.count = static_cast<GLsizei>(vertices.size());
+    d.indexed = false;
+  }
+  glBindVertexArray(0);
+}
+
+ColorVertex colorVertex(const Eigen::Vector3d& p, const Rgb& c, double alpha = 1.0) {
+  ColorVertex v;
+  v.position[0] = static_cast<float>(p.x());
+  v.position[1] = static_cast<float>(p.y());
+  v.position[2] = static_cast<float>(p.z());
+  v.color[0] = c[0];
+  v.color[1] = c[1];
+  v.color[2] = c[2];
+  v.color[3] = static_cast<unsigned char>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255.0));
+  return v;
+}
+
+/// A ribbon of `width` along the path, lifted by `lift`: 6 vertices (two triangles) per segment,
+/// so the first n points are the first 6 (n - 1) vertices.
+std::vector<ColorVertex> ribbon(const std::vector<PathPoint>& path, double width, double lift) {
+  std::vector<ColorVertex> out;
+  const std::size_t n = path.size();
+  if (n < 2) return out;
+  std::vector<Eigen::Vector2d> side(n);
+  Eigen::Vector2d last_dir(1.0, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d d3 = path[std::min(k + 1, n - 1)].position - path[k == 0 ? 0 : k - 1].position;
+    Eigen::Vector2d d = d3.head<2>();
+    if (d.norm() > 1e-6) last_dir = d.normalized();
+    side[k] = Eigen::Vector2d(-last_dir.y(), last_dir.x()) * (0.5 * width);
+  }
+  // Points before the first motion take the first real direction.
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d d3 = path[std::min(k + 1, n - 1)].position - path[k == 0 ? 0 : k - 1].position;
+    if (d3.head<2>().norm() > 1e-6) {
+      for (std::size_t j = 0; j < k; ++j) side[j] = side[k];
+      break;
+    }
+  }
+  auto corner = [&](std::size_t k, double s) {
+    const Eigen::Vector3d p = path[k].position + Eigen::Vector3d(s * side[k].x(), s * side[k].y(), lift);
+    return colorVertex(p, path[k].color);
+  };
+  out.reserve(6 * (n - 1));
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const ColorVertex l0 = corner(k, 1.0), r0 = corner(k, -1.0), l1 = corner(k + 1, 1.0), r1 = corner(k + 1, -1.0);
+    out.insert(out.end(), {r0, r1, l1, r0, l1, l0});
+  }
+  return out;
+}
+
+Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
+
+}  // namespace
+
+struct SceneRenderer::Gl {
+  GLuint lit = 0, flat = 0;
+  GLint lit_view_projection = -1, lit_model = -1, lit_uv_origin = -1, lit_uv_scale = -1, lit_mode = -1,
+        lit_texture = -1, lit_light = -1, lit_ambient = -1, lit_diffuse = -1;
+  GLint flat_view_projection = -1, flat_point_size = -1;
+  GLuint fbo = 0, color_rb = 0, depth_rb = 0, resolve_fbo = 0, resolve_rb = 0;
+  GLuint terrain_texture = 0;
+  Drawable terrain, opaque_meshes, transparent_meshes, robot, teach, repeat, points;
+  Eigen::Vector2f uv_origin = Eigen::Vector2f::Zero(), uv_scale = Eigen::Vector2f::Ones();
+  int terrain_step = 1;
+  std::size_t triangles = 0, world_triangles = 0;
+  float point_size_max = 1.0f;
+  std::vector<unsigned char> pixels;
+};
+
+void RenderStyle::validate() const {
+  checkConfig(light_direction.norm() > 1e-9, "light_direction", "must not be zero");
+  checkConfig(ambient >= 0.0 && diffuse >= 0.0 && ambient + diffuse <= 1.5, "ambient",
+              "ambient and diffuse must be >= 0 with a sum <= 1.5");
+  checkConfig(samples >= 1 && samples <= 16, "samples", "must be in 1..16");
+  checkConfig(terrain_max_vertices >= 4, "terrain_max_vertices", "must be >= 4");
+  checkConfig(teach_path_width_m > 0.0 && repeat_path_width_m > 0.0, "teach_path_width_m",
+              "path widths must be > 0");
+  checkConfig(path_lift_m >= 0.0, "path_lift_m", "must be >= 0");
+  checkConfig((robot_size_m.array() > 0.0).all(), "robot_size_m", "must be positive");
+  checkConfig(radar_point_px > 0.0, "radar_point_px", "must be > 0");
+}
+
+SceneRenderer::SceneRenderer(int width, int height, const RenderStyle& style)
+    : width_(width), height_(height), style_(style), gl_(std::make_unique<Gl>()) {
+  style_.validate();
+  checkConfig(width >= 16 && height >= 16 && width <= 8192 && height <= 8192, "size",
+              "picture size must be within 16..8192 pixels per side");
+  Gl& g = *gl_;
+  if (glGetString(GL_VERSION) == nullptr) throw RenderUnavailable("renderer: no current OpenGL context");
+  g.lit = link(kLitVertex, kLitFragment);
+  g.flat = link(kFlatVertex, kFlatFragment);
+  g.lit_view_projection = glGetUniformLocation(g.lit, "u_view_projection");
+  g.lit_model = glGetUniformLocation(g.lit, "u_model");
+  g.lit_uv_origin = glGetUniformLocation(g.lit, "u_uv_origin");
+  g.lit_uv_scale = glGetUniformLocation(g.lit, "u_uv_scale");
+  g.lit_mode = glGetUniformLocation(g.lit, "u_mode");
+  g.lit_texture = glGetUniformLocation(g.lit, "u_texture");
+  g.lit_light = glGetUniformLocation(g.lit, "u_light");
+  g.lit_ambient = glGetUniformLocation(g.lit, "u_ambient");
+  g.lit_diffuse = glGetUniformLocation(g.lit, "u_diffuse");
+  g.flat_view_projection = glGetUniformLocation(g.flat, "u_view_projection");
+  g.flat_point_size = glGetUniformLocation(g.flat, "u_point_size");
+  GLfloat range[2] = {1.0f, 1.0f};
+  glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+  g.point_size_max = range[1];
+
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::min(style_.samples, std::max(1, static_cast<int>(max_samples)));
+  glGenFramebuffers(1, &g.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glGenRenderbuffers(1, &g.color_rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.color_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.color_rb);
+  glGenRenderbuffers(1, &g.depth_rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.depth_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH_COMPONENT24, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.depth_rb);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw RenderUnavailable("renderer: the offscreen framebuffer is incomplete");
+  }
+  if (samples > 1) {
+    glGenFramebuffers(1, &g.resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.resolve_fbo);
+    glGenRenderbuffers(1, &g.resolve_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, g.resolve_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.resolve_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderUnavailable("renderer: the resolve framebuffer is incomplete");
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  // The robot: a box of the outer size, bottom robot_bottom_m below base_link, 4 vertices per
+  // face so the front face has its own colour.
+  const Eigen::Vector3d h = 0.5 * style_.robot_size_m;
+  const double z0 = style_.robot_bottom_m, z1 = style_.robot_bottom_m + style_.robot_size_m.z();
+  auto P = [&](double sx, double sy, double sz) { return Eigen::Vector3d(sx * h.x(), sy * h.y(), sz > 0 ? z1 : z0); };
+  struct Face { Eigen::Vector3d a, b, c, d; Rgb color; };
+  const Face faces[] = {
+      {P(1, -1, -1), P(1, 1, -1), P(1, 1, 1), P(1, -1, 1), style_.robot_front_color},   // +x
+      {P(-1, 1, -1), P(-1, -1, -1), P(-1, -1, 1), P(-1, 1, 1), style_.robot_color},    // -x
+      {P(1, 1, -1), P(-1, 1, -1), P(-1, 1, 1), P(1, 1, 1), style_.robot_color},        // +y
+      {P(-1, -1, -1), P(1, -1, -1), P(1, -1, 1), P(-1, -1, 1), style_.robot_color},    // -y
+      {P(-1, -1, 1), P(1, -1, 1), P(1, 1, 1), P(-1, 1, 1), style_.robot_color},        // top
+      {P(-1, 1, -1), P(1, 1, -1), P(1, -1, -1), P(-1, -1, -1), style_.robot_color},    // bottom
+  };
+  std::vector<ColorVertex> box;
+  std::vector<GLuint> box_indices;
+  for (const Face& f : faces) {
+    const auto base = static_cast<GLuint>(box.size());
+    for (const auto* p : {&f.a, &f.b, &f.c, &f.d}) box.push_back(colorVertex(*p, f.color));
+    box_indices.insert(box_indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  uploadColorVertices(g.robot, box, &box_indices, GL_STATIC_DRAW);
+}
+
+SceneRenderer::~SceneRenderer() {
+  Gl& g = *gl_;
+  for (Drawable* d : {&g.terrain, &g.opaque_meshes, &g.transparent_meshes, &g.robot, &g.teach, &g.repeat, &g.points}) {
+    d->release();
+  }
+  if (g.terrain_texture) glDeleteTextures(1, &g.terrain_texture);
+  for (GLuint rb : {g.color_rb, g.depth_rb, g.resolve_rb}) {
+    if (rb) glDeleteRenderbuffers(1, &rb);
+  }
+  for (GLuint fb : {g.fbo, g.resolve_fbo}) {
+    if (fb) glDeleteFramebuffers(1, &fb);
+  }
+  if (g.lit) glDeleteProgram(g.lit);
+  if (g.flat) glDeleteProgram(g.flat);
+}
+
+int SceneRenderer::terrainStep() const { return gl_->terrain_step; }
+
+std::size_t SceneRenderer::triangleCount() const {
+  return gl_->world_triangles + static_cast<std::size_t>(gl_->teach.count / 3 + gl_->repeat.count / 3);
+}
+
+void SceneRenderer::setWorld(const worlds::WorldDescription& world, const std::vector<Rgb>& colors) {
+  checkConfig(colors.size() >= world.materials.size(), "material_colors", "needs one colour per material of the world");
+  Gl& g = *gl_;
+  g.world_triangles = 0;
+  auto colorOf = [&](worlds::MaterialId id) { return id < colors.size() ? colors[id] : Rgb{255, 0, 255}; };
+
+  // Terrain: a subsampled vertex grid (the last row and column always included) with normals from
+  // the full-resolution heightfield, and a texture of the cells' colours.
+  const worlds::Heightfield& t = world.terrain;
+  g.terrain.release();
+  if (t.nx >= 2 && t.ny >= 2 && t.heights.size() == static_cast<std::size_t>(t.nx) * t.ny) {
+    int step = 1;
+    while ((static_cast<long long>((t.nx - 1) / step + 2) * ((t.ny - 1) / step + 2)) > style_.terrain_max_vertices) ++step;
+    g.terrain_step = step;
+    std::vector<int> is, js;
+    for (int i = 0; i < t.nx; i += step) is.push_back(i);
+    if (is.back() != t.nx - 1) is.push_back(t.nx - 1);
+    for (int j = 0; j < t.ny; j += step) js.push_back(j);
+    if (js.back() != t.ny - 1) js.push_back(t.ny - 1);
+    std::vector<TerrainVertex> vertices;
+    vertices.reserve(is.size() * js.size());
+    for (int j : js) {
+      for (int i : is) {
+        const double x = t.origin.x() + i * t.cell_m, y = t.origin.y() + j * t.cell_m;
+        const Eigen::Vector3d n = t.normal(x, y);
+        vertices.push_back({{static_cast<float>(x), static_cast<float>(y), t.at(i, j)},
+                            {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())}});
+      }
+    }
+    std::vector<GLuint> indices;
+    const auto n = static_cast<GLuint>(is.size());
+    for (GLuint j = 0; j + 1 < js.size(); ++j) {
+      for (GLuint i = 0; i + 1 < n; ++i) {
+        const GLuint a = i + n * j, b = a + 1, c = a + n, d = c + 1;
+        indices.insert(indices.end(), {a, b, d, a, d, c});
+      }
+    }
+    Drawable& d = g.terrain;
+    d.create();
+    glBindVertexArray(d.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(TerrainVertex)), vertices.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TerrainVertex), reinterpret_cast<void*>(offsetof(TerrainVertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(TerrainVertex), reinterpret_cast<void*>(offsetof(TerrainVertex, normal)));
+    glDisableVertexAttribArray(2);  // the colour comes from the texture
+    glGenBuffers(1, &d.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)), indices.data(), GL_STATIC_DRAW);
+    d.count = static_cast<GLsizei>(indices.size());
+    d.indexed = true;
+    glBindVertexArray(0);
+    g.world_triangles += indices.size() / 3;
+
+    GLint max_texture = 2048;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+    const int f = std::max(1, (std::max(t.nx, t.ny) + max_texture - 1) / max_texture);
+    const int tw = (t.nx + f - 1) / f, th = (t.ny + f - 1) / f;
+    std::vector<unsigned char> texels(static_cast<std::size_t>(tw) * th * 4);
+    for (int J = 0; J < th; ++J) {
+      for (int I = 0; I < tw; ++I) {
+        const std::size_t cell = static_cast<std::size_t>(I * f) + static_cast<std::size_t>(t.nx) * (J * f);
+        const Rgb c = colorOf(t.materials.size() > cell ? t.materials[cell] : 0);
+        unsigned char* px = &texels[4 * (static_cast<std::size_t>(I) + static_cast<std::size_t>(tw) * J)];
+        px[0] = c[0];
+        px[1] = c[1];
+        px[2] = c[2];
+        px[3] = 255;
+      }
+    }
+    if (g.terrain_texture == 0) glGenTextures(1, &g.terrain_texture);
+    glBindTexture(GL_TEXTURE_2D, g.terrain_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    // Texel (I, J) is centred on cell (I f, J f): u = ((x - origin) / (f cell) + 0.5) / width.
+    const double texel_m = f * t.cell_m;
+    g.uv_origin = Eigen::Vector2f(static_cast<float>(t.origin.x() - 0.5 * texel_m), static_cast<float>(t.origin.y() - 0.5 * texel_m));
+    g.uv_scale = Eigen::Vector2f(static_cast<float>(1.0 / (texel_m * tw)), static_cast<float>(1.0 / (texel_m * th)));
+  }
+
+  // Meshes: indexed, one colour per mesh; opaque and semi-transparent ones in two buffers.
+  std::vector<ColorVertex> opaque, transparent;
+  std::vector<GLuint> opaque_idx, transparent_idx;
+  for (const worlds::Mesh& m : world.meshes) {
+    const worlds::Material* mat = m.material < world.materials.size() ? &world.materials[m.material] : nullptr;
+    const double alpha = mat ? materialOpacity(*mat) : 1.0;
+    auto& vertices = alpha < 1.0 ? transparent : opaque;
+    auto& indices = alpha < 1.0 ? transparent_idx : opaque_idx;
+    const auto base = static_cast<GLuint>(vertices.size());
+    const Rgb c = colorOf(m.material);
+    for (const auto& v : m.vertices) vertices.push_back(colorVertex(v.cast<double>(), c, alpha));
+    for (const auto& tri : m.triangles) {
+      if ((tri.array() < 0).any() || (tri.array() >= static_cast<int>(m.vertices.size())).any()) continue;
+      indices.insert(indices.end(), {base + static_cast<GLuint>(tri[0]), base + static_cast<GLuint>(tri[1]),
+                                     base + static_cast<GLuint>(tri[2])});
+    }
+  }
+  uploadColorVertices(g.opaque_meshes, opaque, &opaque_idx, GL_STATIC_DRAW);
+  uploadColorVertices(g.transparent_meshes, transparent, &transparent_idx, GL_STATIC_DRAW);
+  g.world_triangles += (opaque_idx.size() + transparent_idx.size()) / 3;
+}
+
+void SceneRenderer::setTeachPath(const std::vector<PathPoint>& path) {
+  uploadColorVertices(gl_->teach, ribbon(path, style_.teach_path_width_m, style_.path_lift_m), nullptr, GL_STATIC_DRAW);
+}
+
+void SceneRenderer::setRepeatPath(const std::vector<PathPoint>& path) {
+  // Slightly above the teach ribbon, so it wins the depth test where they overlap.
+  uploadColorVertices(gl_->repeat, ribbon(path, style_.repeat_path_width_m, style_.path_lift_m + 0.02), nullptr,
+                      GL_STATIC_DRAW);
+}
+
+cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
+  Gl& g = *gl_;
+  const Eigen::Matrix4f vp = toFloat(camera.projection * camera.view);
+  const Eigen::Matrix4f identity = Eigen::Matrix4f::Identity();
+  const Eigen::Vector3f light = style_.light_direction.normalized().cast<float>();
+
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, width_, height_);
+  glClearColor(style_.sky[0] / 255.0f, style_.sky[1] / 255.0f, style_.sky[2] / 255.0f, 1.0f);
+  glClearDepthf(1.0f);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  glUseProgram(g.lit);
+  glUniformMatrix4fv(g.lit_view_projection, 1, GL_FALSE, vp.data());
+  glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, identity.data());
+  glUniform3f(g.lit_light, light.x(), light.y(), light.z());
+  glUniform1f(g.lit_ambient, static_cast<float>(style_.ambient));
+  glUniform1f(g.lit_diffuse, static_cast<float>(style_.diffuse));
+  glUniform1i(g.lit_texture, 0);
+  glUniform2f(g.lit_uv_origin, g.uv_origin.x(), g.uv_origin.y());
+  glUniform2f(g.lit_uv_scale, g.uv_scale.x(), g.uv_scale.y());
+  auto draw = [](const Drawable& d, GLenum mode, GLsizei count) {
+    if (d.vao == 0 || count <= 0) return;
+    glBindVertexArray(d.vao);
+    if (d.indexed) {
+      glDrawElements(mode, count, GL_UNSIGNED_INT, nullptr);
+    } else {
+      glDrawArrays(mode, 0, count);
+    }
+  };
+
+  // Terrain pushed back a little in depth, so the ribbons on it never flicker.
+  if (g.terrain.count > 0) {
+    glUniform1i(g.lit_mode, 2);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, g.terrain_texture);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 2.0f);
+    draw(g.terrain, GL_TRIANGLES, g.terrain.count);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  glUniform1i(g.lit_mode, 1);
+  draw(g.opaque_meshes, GL_TRIANGLES, g.opaque_meshes.count);
+  if (frame.T_world_robot) {
+    const Eigen::Matrix4f model = frame.T_world_robot->matrix().cast<float>();
+    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, model.data());
+    draw(g.robot, GL_TRIANGLES, g.robot.count);
+    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, identity.data());
+  }
+
+  glUseProgram(g.flat);
+  glUniformMatrix4fv(g.flat_view_projection, 1, GL_FALSE, vp.data());
+  glUniform1f(g.flat_point_size, std::min(static_cast<float>(style_.radar_point_px), g.point_size_max));
+  draw(g.teach, GL_TRIANGLES, g.teach.count);
+  const auto repeat_vertices = static_cast<GLsizei>(
+      6 * (std::max<std::size_t>(frame.repeat_points, 1) - 1));
+  draw(g.repeat, GL_TRIANGLES, std::min(repeat_vertices, g.repeat.count));
+  if (!frame.radar_points_world.empty()) {
+    std::vector<ColorVertex> points;
+    points.reserve(frame.radar_points_world.size());
+    for (const auto& p : frame.radar_points_world) points.push_back(colorVertex(p, style_.radar_point_color));
+    uploadColorVertices(g.points, points, nullptr, GL_STREAM_DRAW);
+    draw(g.points, GL_POINTS, g.points.count);
+  }
+
+  // Semi-transparent meshes last, blended, without writing depth.
+  if (g.transparent_meshes.count > 0) {
+    glUseProgram(g.lit);
+    glUniform1i(g.lit_mode, 1);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    draw(g.transparent_meshes, GL_TRIANGLES, g.transparent_meshes.count);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glBindVertexArray(0);
+
+  if (g.resolve_fbo != 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolve_fbo);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolve_fbo);
+  } else {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
+  }
+  g.pixels.resize(static_cast<std::size_t>(width_) * height_ * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.pixels.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "renderer: OpenGL error 0x%04x while drawing", static_cast<unsigned>(error));
+    throw RenderUnavailable(buf);
+  }
+  const cv::Mat rgba(height_, width_, CV_8UC4, g.pixels.data());
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  cv::flip(bgr, bgr, 0);
+  return bgr;
+}
+
+}  // namespace rtr::render
