@@ -2,9 +2,13 @@
 
 #include <GLES3/gl3.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -123,11 +127,22 @@ GLuint link(const char* vertex, const char* fragment) {
   return program;
 }
 
-/// A vertex array with its buffers; `count` indices (or vertices when not indexed).
+/// A run of indices whose triangles lie in an axis-aligned box: drawn only when the box meets the
+/// view frustum (terrain tiles, meshes grouped by area), which saves llvmpipe the vertex work of
+/// the (mostly) unseen part of the world.
+struct Chunk {
+  GLuint first = 0;
+  GLsizei count = 0;
+  Eigen::AlignedBox3f box;
+};
+
+/// A vertex array with its buffers; `count` indices (or vertices when not indexed); chunks, when
+/// given, cover the indices in order.
 struct Drawable {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei count = 0;
   bool indexed = false;
+  std::vector<Chunk> chunks;
 
   void release() {
     if (ibo) glDeleteBuffers(1, &ibo);
@@ -216,6 +231,32 @@ std::vector<ColorVertex> ribbon(const std::vector<PathPoint>& path, double width
 }
 
 Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
+
+/// The six planes (a x + b y + c z + d >= 0 inside) of the clip volume of M = P V (Gribb and
+/// Hartmann's extraction).
+struct Frustum {
+  explicit Frustum(const Eigen::Matrix4d& M) {
+    for (int k = 0; k < 3; ++k) {
+      planes[2 * k] = M.row(3).transpose() + M.row(k).transpose();
+      planes[2 * k + 1] = M.row(3).transpose() - M.row(k).transpose();
+    }
+  }
+  /// False only when the box is entirely outside one plane (conservative).
+  bool touches(const Eigen::AlignedBox3f& box) const {
+    if (box.isEmpty()) return false;
+    for (const auto& p : planes) {
+      const Eigen::Vector3d n = p.head<3>();
+      Eigen::Vector3d v;  // the box corner furthest along the plane normal
+      for (int i = 0; i < 3; ++i) v[i] = n[i] >= 0.0 ? box.max()[i] : box.min()[i];
+      if (n.dot(v) + p[3] < 0.0) return false;
+    }
+    return true;
+  }
+  Eigen::Vector4d planes[6];
+};
+
+/// Meshes grouped by the kChunkM x kChunkM square their centre falls in, for frustum culling.
+constexpr double kChunkM = 32.0;
 
 }  // namespace
 
@@ -375,15 +416,30 @@ void SceneRenderer::setWorld(const worlds::WorldDescription& world, const std::v
                             {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())}});
       }
     }
+    // Indices tile by tile (kTile x kTile quads), each tile a chunk with its bounding box.
+    constexpr GLuint kTile = 48;
     std::vector<GLuint> indices;
-    const auto n = static_cast<GLuint>(is.size());
-    for (GLuint j = 0; j + 1 < js.size(); ++j) {
-      for (GLuint i = 0; i + 1 < n; ++i) {
-        const GLuint a = i + n * j, b = a + 1, c = a + n, d = c + 1;
-        indices.insert(indices.end(), {a, b, d, a, d, c});
+    std::vector<Chunk> chunks;
+    const auto n = static_cast<GLuint>(is.size()), m = static_cast<GLuint>(js.size());
+    for (GLuint j0 = 0; j0 + 1 < m; j0 += kTile) {
+      for (GLuint i0 = 0; i0 + 1 < n; i0 += kTile) {
+        Chunk chunk;
+        chunk.first = static_cast<GLuint>(indices.size());
+        for (GLuint j = j0; j < std::min(j0 + kTile, m - 1); ++j) {
+          for (GLuint i = i0; i < std::min(i0 + kTile, n - 1); ++i) {
+            const GLuint a = i + n * j, b = a + 1, c = a + n, d = c + 1;
+            indices.insert(indices.end(), {a, b, d, a, d, c});
+            for (GLuint v : {a, d}) chunk.box.extend(Eigen::Vector3f(vertices[v].position));
+            chunk.box.extend(Eigen::Vector3f(vertices[b].position));
+            chunk.box.extend(Eigen::Vector3f(vertices[c].position));
+          }
+        }
+        chunk.count = static_cast<GLsizei>(indices.size() - chunk.first);
+        chunks.push_back(chunk);
       }
     }
     Drawable& d = g.terrain;
+    d.chunks = std::move(chunks);
     d.create();
     glBindVertexArray(d.vao);
     glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
@@ -433,26 +489,45 @@ void SceneRenderer::setWorld(const worlds::WorldDescription& world, const std::v
     g.uv_scale = Eigen::Vector2f(static_cast<float>(1.0 / (texel_m * tw)), static_cast<float>(1.0 / (texel_m * th)));
   }
 
-  // Meshes: indexed, one colour per mesh; opaque and semi-transparent ones in two buffers.
-  std::vector<ColorVertex> opaque, transparent;
-  std::vector<GLuint> opaque_idx, transparent_idx;
+  // Meshes: indexed, one colour per mesh; opaque and semi-transparent ones in two buffers, their
+  // indices grouped by area into chunks.
+  struct Bucket {
+    std::vector<GLuint> indices;
+    Eigen::AlignedBox3f box;
+  };
+  std::map<std::pair<long, long>, Bucket> buckets[2];  // [opaque, transparent]
+  std::vector<ColorVertex> vertices[2];
   for (const worlds::Mesh& m : world.meshes) {
+    if (m.vertices.empty()) continue;
     const worlds::Material* mat = m.material < world.materials.size() ? &world.materials[m.material] : nullptr;
     const double alpha = mat ? materialOpacity(*mat) : 1.0;
-    auto& vertices = alpha < 1.0 ? transparent : opaque;
-    auto& indices = alpha < 1.0 ? transparent_idx : opaque_idx;
-    const auto base = static_cast<GLuint>(vertices.size());
-    const Rgb c = colorOf(m.material);
-    for (const auto& v : m.vertices) vertices.push_back(colorVertex(v.cast<double>(), c, alpha));
+    const int kind = alpha < 1.0 ? 1 : 0;
+    Eigen::AlignedBox3f box;
+    for (const auto& v : m.vertices) box.extend(v);
+    const Eigen::Vector3f c = box.center();
+    Bucket& bucket = buckets[kind][{static_cast<long>(std::floor(c.x() / kChunkM)), static_cast<long>(std::floor(c.y() / kChunkM))}];
+    bucket.box.extend(box);
+    const auto base = static_cast<GLuint>(vertices[kind].size());
+    const Rgb color = colorOf(m.material);
+    for (const auto& v : m.vertices) vertices[kind].push_back(colorVertex(v.cast<double>(), color, alpha));
     for (const auto& tri : m.triangles) {
       if ((tri.array() < 0).any() || (tri.array() >= static_cast<int>(m.vertices.size())).any()) continue;
-      indices.insert(indices.end(), {base + static_cast<GLuint>(tri[0]), base + static_cast<GLuint>(tri[1]),
-                                     base + static_cast<GLuint>(tri[2])});
+      bucket.indices.insert(bucket.indices.end(), {base + static_cast<GLuint>(tri[0]), base + static_cast<GLuint>(tri[1]),
+                                                   base + static_cast<GLuint>(tri[2])});
     }
   }
-  uploadColorVertices(g.opaque_meshes, opaque, &opaque_idx, GL_STATIC_DRAW);
-  uploadColorVertices(g.transparent_meshes, transparent, &transparent_idx, GL_STATIC_DRAW);
-  g.world_triangles += (opaque_idx.size() + transparent_idx.size()) / 3;
+  Drawable* targets[2] = {&g.opaque_meshes, &g.transparent_meshes};
+  for (int kind = 0; kind < 2; ++kind) {
+    std::vector<GLuint> indices;
+    std::vector<Chunk> chunks;
+    for (const auto& [cell, bucket] : buckets[kind]) {
+      chunks.push_back({static_cast<GLuint>(indices.size()), static_cast<GLsizei>(bucket.indices.size()), bucket.box});
+      indices.insert(indices.end(), bucket.indices.begin(), bucket.indices.end());
+    }
+    uploadColorVertices(*targets[kind], vertices[kind], &indices, GL_STATIC_DRAW);
+    targets[kind]->chunks = std::move(chunks);
+    g.world_triangles += indices.size() / 3;
+  }
 }
 
 void SceneRenderer::setTeachPath(const std::vector<PathPoint>& path) {
@@ -491,15 +566,48 @@ cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
   glUniform1i(g.lit_texture, 0);
   glUniform2f(g.lit_uv_origin, g.uv_origin.x(), g.uv_origin.y());
   glUniform2f(g.lit_uv_scale, g.uv_scale.x(), g.uv_scale.y());
-  auto draw = [](const Drawable& d, GLenum mode, GLsizei count) {
+  const Frustum frustum(camera.projection * camera.view);
+  auto draw = [&frustum](const Drawable& d, GLenum mode, GLsizei count) {
     if (d.vao == 0 || count <= 0) return;
     glBindVertexArray(d.vao);
-    if (d.indexed) {
+    if (!d.indexed) {
+      glDrawArrays(mode, 0, count);
+    } else if (d.chunks.empty()) {
       glDrawElements(mode, count, GL_UNSIGNED_INT, nullptr);
     } else {
-      glDrawArrays(mode, 0, count);
+      // Visible chunks, neighbours merged into one call.
+      GLuint first = 0;
+      GLsizei run = 0;
+      auto flush = [&] {
+        if (run > 0) glDrawElements(mode, run, GL_UNSIGNED_INT, reinterpret_cast<void*>(std::uintptr_t{first} * sizeof(GLuint)));
+        run = 0;
+      };
+      for (const Chunk& c : d.chunks) {
+        if (c.count == 0) continue;
+        if (!frustum.touches(c.box)) {
+          flush();
+          continue;
+        }
+        if (run == 0) first = c.first;
+        if (first + static_cast<GLuint>(run) != c.first) {
+          flush();
+          first = c.first;
+        }
+        run += c.count;
+      }
+      flush();
     }
   };
+
+  // Opaque meshes and the robot first: they hide terrain that then fails the depth test early.
+  glUniform1i(g.lit_mode, 1);
+  draw(g.opaque_meshes, GL_TRIANGLES, g.opaque_meshes.count);
+  if (frame.T_world_robot) {
+    const Eigen::Matrix4f model = frame.T_world_robot->matrix().cast<float>();
+    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, model.data());
+    draw(g.robot, GL_TRIANGLES, g.robot.count);
+    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, identity.data());
+  }
 
   // Terrain pushed back a little in depth, so the ribbons on it never flicker.
   if (g.terrain.count > 0) {
@@ -511,15 +619,6 @@ cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
     draw(g.terrain, GL_TRIANGLES, g.terrain.count);
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
-  glUniform1i(g.lit_mode, 1);
-  draw(g.opaque_meshes, GL_TRIANGLES, g.opaque_meshes.count);
-  if (frame.T_world_robot) {
-    const Eigen::Matrix4f model = frame.T_world_robot->matrix().cast<float>();
-    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, model.data());
-    draw(g.robot, GL_TRIANGLES, g.robot.count);
-    glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, identity.data());
-  }
-
   glUseProgram(g.flat);
   glUniformMatrix4fv(g.flat_view_projection, 1, GL_FALSE, vp.data());
   glUniform1f(g.flat_point_size, std::min(static_cast<float>(style_.radar_point_px), g.point_size_max));
