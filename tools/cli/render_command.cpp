@@ -63,10 +63,14 @@ class RenderCommand : public Command {
       std::fflush(stderr);
     };
     const auto r = render::renderRun(run_dir_, output_, options_, progress);
+    if (r.points_missing) {
+      std::cerr << "render: note: the repeat has no points.csv (recording.points was off): no radar points drawn\n";
+    }
     if (json_) {
       std::cout << nlohmann::json{{"output", output_},
                                   {"video", r.video},
                                   {"frames", r.frames},
+                                  {"radar_points", !r.points_missing},
                                   {"width", options_.width},
                                   {"height", options_.height},
                                   {"fps", options_.fps},

@@ -186,7 +186,9 @@ RunData loadRunData(const fs::path& run_dir, int repeat) {
   }
   d.teach = readTruthCsv(run_dir / "teach" / "truth.csv", false);
   d.repeat_truth = readTruthCsv(repeat_dir / "truth.csv", true);
-  d.scans = readPointsCsv(repeat_dir / "points.csv");
+  const fs::path points = repeat_dir / "points.csv";
+  d.points_missing = !fs::exists(points);
+  if (!d.points_missing) d.scans = readPointsCsv(points);
   return d;
 }
 

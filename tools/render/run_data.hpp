@@ -69,9 +69,12 @@ struct RunData {
   std::vector<TruthSample> teach;
   std::vector<TruthSample> repeat_truth;
   std::vector<ScanPoints> scans;
+  /// repeat_<k>/points.csv is absent (a scenario with recording.points: false): no scans.
+  bool points_missing = false;
 };
 
-/// Checks the directory, the scenario file and the repeat, and reads the three CSV files.
+/// Checks the directory, the scenario file and the repeat, and reads the CSV files (teach and
+/// repeat truth required; points.csv optional).
 RunData loadRunData(const std::filesystem::path& run_dir, int repeat);
 
 }  // namespace rtr::render

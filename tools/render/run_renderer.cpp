@@ -115,6 +115,7 @@ RunRenderResult renderRun(const fs::path& run_dir, const fs::path& output, const
   RunRenderResult result;
   result.renderer = context.description();
   result.video = video;
+  result.points_missing = run.points_missing;
   result.load_s = seconds(t0, Clock::now());
   ChaseCamera chase(options.chase);
   const double aspect = static_cast<double>(options.width) / options.height;

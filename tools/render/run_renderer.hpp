@@ -47,6 +47,7 @@ struct RunRenderResult {
   double frames_per_s = 0.0; ///< frames / (draw_s + write_s).
   std::string renderer;      ///< GL_RENDERER | GL_VERSION.
   bool video = false;        ///< An MP4 (else PNG frames).
+  bool points_missing = false;  ///< The repeat has no points.csv: no radar points drawn.
 };
 
 /// Colour of an absolute lateral error: green (0, 255, 0) at 0, yellow at scale / 2, red

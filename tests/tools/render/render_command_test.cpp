@@ -1,6 +1,7 @@
 // `rtr render` on the fixture run directory (tests/data/runs/render_run): 2 s to PNG frames and to
 // an MP4 (frame count and size read back with OpenCV), both views, the world path relative or
-// absolute in scenario.yaml, and the messages for a missing directory, file, column or repeat.
+// absolute in scenario.yaml, and the messages for a missing directory, file, column or repeat
+// (a missing points.csv only drops the radar points).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -121,6 +122,12 @@ TEST_F(RenderCommandTest, ClearErrors) {
 
   r = rtr("render " + run_.string() + " --view side -o " + (dir_ / "f").string());
   EXPECT_EQ(r.exit_code, 2) << "usage error";
+
+  // No points.csv (recording.points: false) is not an error: no radar points, and a note.
+  fs::remove(run_ / "repeat_1/points.csv");
+  r = rtr("render " + run_.string() + " --duration-s 0.5 --fps 2 --size 64x64 -o " + (dir_ / "f").string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("no points.csv (recording.points was off): no radar points drawn"), std::string::npos) << r.out;
 
   std::ofstream(run_ / "repeat_1/points.csv") << "t_s,x_m\n0.1,1.0\n";
   r = rtr("render " + run_.string() + " -o " + (dir_ / "f").string());

@@ -77,8 +77,8 @@ TEST_F(RunDataTest, MissingDirectoryRepeatAndFile) {
   EXPECT_EQ(messageOf([&] { loadRunData(dir_ / "nope", 1); }), (dir_ / "nope").string() + ": run directory not found");
   EXPECT_EQ(messageOf([&] { loadRunData(dir_, 3); }),
             (dir_ / "repeat_3").string() + ": no such repeat (the run has repeats 1)");
-  fs::remove(dir_ / "repeat_1/points.csv");
-  EXPECT_EQ(messageOf([&] { loadRunData(dir_, 1); }), (dir_ / "repeat_1/points.csv").string() + ": file not found");
+  fs::remove(dir_ / "repeat_1/truth.csv");
+  EXPECT_EQ(messageOf([&] { loadRunData(dir_, 1); }), (dir_ / "repeat_1/truth.csv").string() + ": file not found");
   fs::remove(dir_ / "scenario.yaml");
   EXPECT_NE(messageOf([&] { loadRunData(dir_, 1); }).find("scenario.yaml: file not found"), std::string::npos);
 }
@@ -99,9 +99,15 @@ TEST_F(RunDataTest, BadNumberAndShortRowNameTheLine) {
             (dir_ / "teach/truth.csv").string() + ":2: expected 6 fields, got 5");
 }
 
-TEST_F(RunDataTest, HeaderOnlyPointsFileMeansNoScans) {
+TEST_F(RunDataTest, HeaderOnlyOrMissingPointsFileMeansNoScans) {
   std::ofstream(dir_ / "repeat_1/points.csv") << "t_s,x_m,y_m\n";
-  EXPECT_TRUE(loadRunData(dir_, 1).scans.empty());
+  RunData d = loadRunData(dir_, 1);
+  EXPECT_TRUE(d.scans.empty());
+  EXPECT_FALSE(d.points_missing);
+  fs::remove(dir_ / "repeat_1/points.csv");  // recording.points: false
+  d = loadRunData(dir_, 1);
+  EXPECT_TRUE(d.scans.empty());
+  EXPECT_TRUE(d.points_missing);
 }
 
 }  // namespace
