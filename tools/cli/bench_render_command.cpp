@@ -62,6 +62,7 @@ class BenchRenderCommand : public Command {
     app.add_option("--samples", samples_, "MSAA samples")->check(CLI::Range(1, 16))->capture_default_str();
     app.add_option("--terrain-max-vertices", terrain_max_vertices_, "terrain vertex cap (the grid is subsampled to fit)")
         ->check(CLI::Range(4, 100000000))->capture_default_str();
+    app.add_option("--save", save_, "directory to write the last frame of each view to (chase.png, bev.png)");
     app.add_flag("--json", json_, "print one JSON object");
   }
 
@@ -120,6 +121,7 @@ class BenchRenderCommand : public Command {
         render::FrameContent frame;
         frame.T_world_robot = SE3(SE3::fromXyYaw(0, 0, yaw).rotation(), pos);
         frame.repeat_points = static_cast<std::size_t>(s / 0.1);
+        frame.overlays_on_top = view == render::View::kBev;
         for (int k = 0; k < 400; ++k) {  // a scan's worth of points on rings 5..45 m
           const double a = 2.0 * 3.14159265358979 * k / 400.0, r = 5.0 + 40.0 * ((k * 37) % 400) / 400.0;
           frame.radar_points_world.push_back(pos + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.9));
@@ -141,6 +143,11 @@ class BenchRenderCommand : public Command {
         const auto t2 = Clock::now();
         video.write(img);
         mp4_s += since(t2);
+        if (!save_.empty() && i + 1 == frames_) {
+          fs::create_directories(save_);
+          const fs::path file = fs::path(save_) / (view == render::View::kChase ? "chase.png" : "bev.png");
+          if (!cv::imwrite(file.string(), img)) throw CommandFailure(file.string() + ": cannot write the picture");
+        }
       }
       video.release();
       const double n = frames_;
@@ -171,7 +178,7 @@ class BenchRenderCommand : public Command {
   }
 
  private:
-  std::string world_ = "scenarios/worlds/parking_loop.yaml", size_ = "1280x720";
+  std::string world_ = "scenarios/worlds/parking_loop.yaml", size_ = "1280x720", save_;
   int frames_ = 60, samples_ = 4, terrain_max_vertices_ = render::RenderStyle{}.terrain_max_vertices;
   bool json_ = false;
 };

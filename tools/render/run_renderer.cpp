@@ -127,6 +127,7 @@ RunRenderResult renderRun(const fs::path& run_dir, const fs::path& output, const
     const TruthSample now = truthAt(run.repeat_truth, t);
     FrameContent frame;
     frame.T_world_robot = poseOf(now);
+    frame.overlays_on_top = options.view == View::kBev;
     frame.repeat_points = static_cast<std::size_t>(
         std::upper_bound(run.repeat_truth.begin(), run.repeat_truth.end(), t,
                          [](double v, const TruthSample& s) { return v < s.t_s; }) -

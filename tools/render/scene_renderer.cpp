@@ -53,12 +53,16 @@ uniform sampler2D u_texture;
 uniform vec3 u_light;
 uniform float u_ambient;
 uniform float u_diffuse;
+uniform vec3 u_eye;
+uniform vec2 u_fade;  // opacity ramps from 0 at u_fade.x to 1 at u_fade.y metres from the eye
 out vec4 frag_color;
 void main() {
   vec3 n = u_mode == 1 ? normalize(cross(dFdx(v_world), dFdy(v_world))) : normalize(v_normal);
   vec4 base = u_mode == 2 ? texture(u_texture, v_uv) : v_color;
   float shade = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
-  frag_color = vec4(base.rgb * shade, base.a);
+  float alpha = base.a * clamp((distance(v_world, u_eye) - u_fade.x) / (u_fade.y - u_fade.x), 0.0, 1.0);
+  if (alpha < 0.002) discard;
+  frag_color = vec4(base.rgb * shade, alpha);
 }
 )";
 
@@ -263,7 +267,7 @@ constexpr double kChunkM = 32.0;
 struct SceneRenderer::Gl {
   GLuint lit = 0, flat = 0;
   GLint lit_view_projection = -1, lit_model = -1, lit_uv_origin = -1, lit_uv_scale = -1, lit_mode = -1,
-        lit_texture = -1, lit_light = -1, lit_ambient = -1, lit_diffuse = -1;
+        lit_texture = -1, lit_light = -1, lit_ambient = -1, lit_diffuse = -1, lit_eye = -1, lit_fade = -1;
   GLint flat_view_projection = -1, flat_point_size = -1;
   GLuint fbo = 0, color_rb = 0, depth_rb = 0, resolve_fbo = 0, resolve_rb = 0;
   GLuint terrain_texture = 0;
@@ -286,6 +290,7 @@ void RenderStyle::validate() const {
   checkConfig(path_lift_m >= 0.0, "path_lift_m", "must be >= 0");
   checkConfig((robot_size_m.array() > 0.0).all(), "robot_size_m", "must be positive");
   checkConfig(radar_point_px > 0.0, "radar_point_px", "must be > 0");
+  checkConfig(fade_near_m >= 0.0 && fade_far_m > fade_near_m, "fade_near_m", "needs 0 <= fade_near_m < fade_far_m");
 }
 
 SceneRenderer::SceneRenderer(int width, int height, const RenderStyle& style)
@@ -306,6 +311,8 @@ SceneRenderer::SceneRenderer(int width, int height, const RenderStyle& style)
   g.lit_light = glGetUniformLocation(g.lit, "u_light");
   g.lit_ambient = glGetUniformLocation(g.lit, "u_ambient");
   g.lit_diffuse = glGetUniformLocation(g.lit, "u_diffuse");
+  g.lit_eye = glGetUniformLocation(g.lit, "u_eye");
+  g.lit_fade = glGetUniformLocation(g.lit, "u_fade");
   g.flat_view_projection = glGetUniformLocation(g.flat, "u_view_projection");
   g.flat_point_size = glGetUniformLocation(g.flat, "u_point_size");
   GLfloat range[2] = {1.0f, 1.0f};
@@ -566,6 +573,9 @@ cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
   glUniform1i(g.lit_texture, 0);
   glUniform2f(g.lit_uv_origin, g.uv_origin.x(), g.uv_origin.y());
   glUniform2f(g.lit_uv_scale, g.uv_scale.x(), g.uv_scale.y());
+  const Eigen::Vector3d eye = -camera.view.topLeftCorner<3, 3>().transpose() * camera.view.topRightCorner<3, 1>();
+  glUniform3f(g.lit_eye, static_cast<float>(eye.x()), static_cast<float>(eye.y()), static_cast<float>(eye.z()));
+  glUniform2f(g.lit_fade, -2.0f, -1.0f);  // no fading
   const Frustum frustum(camera.projection * camera.view);
   auto draw = [&frustum](const Drawable& d, GLenum mode, GLsizei count) {
     if (d.vao == 0 || count <= 0) return;
@@ -599,15 +609,34 @@ cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
     }
   };
 
-  // Opaque meshes and the robot first: they hide terrain that then fails the depth test early.
-  glUniform1i(g.lit_mode, 1);
-  draw(g.opaque_meshes, GL_TRIANGLES, g.opaque_meshes.count);
-  if (frame.T_world_robot) {
+  auto drawRobot = [&] {
+    if (!frame.T_world_robot) return;
     const Eigen::Matrix4f model = frame.T_world_robot->matrix().cast<float>();
     glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, model.data());
     draw(g.robot, GL_TRIANGLES, g.robot.count);
     glUniformMatrix4fv(g.lit_model, 1, GL_FALSE, identity.data());
-  }
+  };
+  auto drawRibbonsAndPoints = [&] {
+    glUseProgram(g.flat);
+    glUniformMatrix4fv(g.flat_view_projection, 1, GL_FALSE, vp.data());
+    glUniform1f(g.flat_point_size, std::min(static_cast<float>(style_.radar_point_px), g.point_size_max));
+    draw(g.teach, GL_TRIANGLES, g.teach.count);
+    const auto repeat_vertices = static_cast<GLsizei>(6 * (std::max<std::size_t>(frame.repeat_points, 1) - 1));
+    draw(g.repeat, GL_TRIANGLES, std::min(repeat_vertices, g.repeat.count));
+    if (!frame.radar_points_world.empty()) {
+      std::vector<ColorVertex> points;
+      points.reserve(frame.radar_points_world.size());
+      for (const auto& p : frame.radar_points_world) points.push_back(colorVertex(p, style_.radar_point_color));
+      uploadColorVertices(g.points, points, nullptr, GL_STREAM_DRAW);
+      draw(g.points, GL_POINTS, g.points.count);
+    }
+    glUseProgram(g.lit);
+  };
+
+  // Opaque meshes (and the robot) first: they hide terrain that then fails the depth test early.
+  glUniform1i(g.lit_mode, 1);
+  draw(g.opaque_meshes, GL_TRIANGLES, g.opaque_meshes.count);
+  if (!frame.overlays_on_top) drawRobot();
 
   // Terrain pushed back a little in depth, so the ribbons on it never flicker.
   if (g.terrain.count > 0) {
@@ -619,31 +648,28 @@ cv::Mat SceneRenderer::render(const Camera& camera, const FrameContent& frame) {
     draw(g.terrain, GL_TRIANGLES, g.terrain.count);
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
-  glUseProgram(g.flat);
-  glUniformMatrix4fv(g.flat_view_projection, 1, GL_FALSE, vp.data());
-  glUniform1f(g.flat_point_size, std::min(static_cast<float>(style_.radar_point_px), g.point_size_max));
-  draw(g.teach, GL_TRIANGLES, g.teach.count);
-  const auto repeat_vertices = static_cast<GLsizei>(
-      6 * (std::max<std::size_t>(frame.repeat_points, 1) - 1));
-  draw(g.repeat, GL_TRIANGLES, std::min(repeat_vertices, g.repeat.count));
-  if (!frame.radar_points_world.empty()) {
-    std::vector<ColorVertex> points;
-    points.reserve(frame.radar_points_world.size());
-    for (const auto& p : frame.radar_points_world) points.push_back(colorVertex(p, style_.radar_point_color));
-    uploadColorVertices(g.points, points, nullptr, GL_STREAM_DRAW);
-    draw(g.points, GL_POINTS, g.points.count);
-  }
+  if (!frame.overlays_on_top) drawRibbonsAndPoints();
 
-  // Semi-transparent meshes last, blended, without writing depth.
+  // Semi-transparent meshes last, blended, without writing depth, faded out near the eye.
   if (g.transparent_meshes.count > 0) {
-    glUseProgram(g.lit);
     glUniform1i(g.lit_mode, 1);
+    glUniform2f(g.lit_fade, static_cast<float>(style_.fade_near_m), static_cast<float>(style_.fade_far_m));
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
     draw(g.transparent_meshes, GL_TRIANGLES, g.transparent_meshes.count);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    glUniform2f(g.lit_fade, -2.0f, -1.0f);
+  }
+
+  // Overlays on top of the world (bird's-eye view): a fresh depth buffer, so only they occlude
+  // each other.
+  if (frame.overlays_on_top) {
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUniform1i(g.lit_mode, 1);
+    drawRobot();
+    drawRibbonsAndPoints();
   }
   glBindVertexArray(0);
 

@@ -5,11 +5,14 @@
 //    coloured by a texture of the cells' material colours;
 //  - the world's meshes coloured by material, flat shaded (face normals from screen-space
 //    derivatives, facing the viewer, so one-sided panels and closed solids both look right);
-//    semi-transparent materials blended after the opaque ones (material_colors.hpp opacities);
+//    semi-transparent materials blended after the opaque ones (material_colors.hpp opacities),
+//    faded out near the eye (fade_near_m .. fade_far_m);
 //  - the teach path and the repeat path as ribbons lifted above the ground, unlit, one colour per
 //    path point (the repeat path is drawn up to a given number of points);
 //  - the robot as a box at its pose (front face in its own colour);
 //  - radar points as square dots of a fixed pixel size, unlit.
+// The robot, paths and points are depth-tested with the world, or drawn over it
+// (FrameContent::overlays_on_top, for the bird's-eye view).
 // Lighting of a lit surface of colour c and unit normal n: c * (ambient + diffuse * max(0, n.l)).
 #include <Eigen/Core>
 #include <memory>
@@ -46,6 +49,12 @@ struct RenderStyle {
   double robot_bottom_m = -0.30;
   Rgb robot_color{240, 190, 30};      ///< Warthog yellow.
   Rgb robot_front_color{60, 60, 60};  ///< The +x face, so the heading shows.
+  /// Semi-transparent meshes (canopies, fences, tall grass) fade out towards the eye: invisible
+  /// closer than fade_near_m, full opacity beyond fade_far_m. The chase camera rides 4.5 m up,
+  /// inside the Woody Loop's canopies (base 2.5-4 m); without the fade they fill the picture
+  /// and hide the robot 9 m ahead. No effect in the bird's-eye view (the eye is 200 m up).
+  double fade_near_m = 4.0;
+  double fade_far_m = 12.0;
   Rgb radar_point_color{255, 0, 200};
   double radar_point_px = 6.0;        ///< Dot size (pixels).
   void validate() const;
@@ -63,6 +72,9 @@ struct FrameContent {
   std::optional<SE3> T_world_robot;          ///< The robot box (none: no robot).
   std::size_t repeat_points = 0;             ///< Draw the repeat path up to this many points.
   std::vector<Eigen::Vector3d> radar_points_world;
+  /// Draw the robot, the paths and the points over the world, never hidden by it (the bird's-eye
+  /// view: canopies and roofs would cover the robot); else depth-tested with the world.
+  bool overlays_on_top = false;
 };
 
 class SceneRenderer {

@@ -1,8 +1,9 @@
 // Pictures of known scenes through headless EGL, checked pixel by pixel where the geometry must
 // project (an independent pinhole / metric model, not the renderer's matrices) and with the colour
 // the lighting model gives: a red box in front of a camera on grey ground, the bird's-eye view of
-// the teach and repeat paths, the robot, a radar point and a semi-transparent canopy, and a sloped
-// terrain (normals and grid decimation).
+// the teach and repeat paths, the robot, a radar point and a semi-transparent canopy, canopies
+// fading near the eye and the bird's-eye overlays drawn over them, and a sloped terrain (normals
+// and grid decimation).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -183,6 +184,66 @@ TEST_F(SceneRendererTest, BirdsEyeViewOfPathsRobotRadarPointAndCanopy) {
   EXPECT_TRUE(near(pixel(img2, 4, 3), ground)) << "repeat path beyond the current point";
   EXPECT_TRUE(near(pixel(img2, 0, 0), ground)) << "no robot";
   EXPECT_TRUE(near(pixel(img2, 3, -6), ground)) << "no radar point";
+}
+
+worlds::Mesh quad(std::initializer_list<Eigen::Vector3f> corners, worlds::MaterialId material) {
+  worlds::Mesh m;
+  m.material = material;
+  m.vertices = corners;
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+TEST_F(SceneRendererTest, CanopiesFadeNearTheEyeAndNeverHideTheBirdsEyeOverlays) {
+  auto w = world([](double, double) { return 0.0; });
+  w.meshes.push_back(box({9, -1, 0}, {11, 1, 2}, 1));
+  w.meshes.push_back(quad({{3, -3, 0}, {3, 3, 0}, {3, 3, 3}, {3, -3, 3}}, 2));        // 3 m ahead: invisible
+  w.meshes.push_back(quad({{30, -10, 4}, {30, 10, 4}, {30, 10, 14}, {30, -10, 14}}, 2));  // 30 m: full opacity
+  w.meshes.push_back(quad({{8, 3, 0.5}, {8, 6, 0.5}, {8, 6, 3}, {8, 3, 3}}, 2));      // 8-9 m: on the ramp
+  const RenderStyle style;
+  SceneRenderer r(320, 240, style);
+  r.setWorld(w, {kGrey, kRed, kBlue});
+  Camera cam;
+  cam.view = lookAt({0, 0, 1}, {10, 0, 1}, Eigen::Vector3d::UnitZ());
+  cam.projection = perspective(60.0, 320.0 / 240.0, 0.5, 100.0);
+  const cv::Mat img = r.render(cam, {});
+  EXPECT_TRUE(near(at(img, 160, 120), lit(kRed, shade(style, {-1, 0, 0})))) << "box seen through the near canopy";
+  const double f = 120.0 / std::tan(std::numbers::pi / 6.0);
+  auto blendOver = [](const Rgb& front, double alpha, const Rgb& back) {
+    Rgb out;
+    for (int k = 0; k < 3; ++k) out[k] = static_cast<unsigned char>(std::lround(alpha * front[k] + (1 - alpha) * back[k]));
+    return out;
+  };
+  const Rgb canopy = lit(kBlue, shade(style, {-1, 0, 0}));
+  // (30, 0, 9) -> v = 120 - f 8 / 30 = 64.6: over the sky, alpha 0.55.
+  EXPECT_TRUE(near(at(img, 160, 60), blendOver(canopy, 0.55, style.sky), 3)) << "far canopy";
+  // The quad at x = 8 left of the box: alpha 0.55 (d - 4) / (12 - 4) at the fragment's distance d.
+  const int u = 50, v = 110;  // the ray meets x = 8 at y = 4.2, z = 1.4
+  const double right = (u + 0.5 - 160.0) / f, up = (120.0 - (v + 0.5)) / f;
+  ASSERT_GT(-8 * right, 3.0);
+  ASSERT_LT(-8 * right, 6.0);
+  const double d = 8.0 * std::sqrt(1 + right * right + up * up);
+  EXPECT_TRUE(near(at(img, u, v), blendOver(canopy, 0.55 * (d - 4.0) / 8.0, style.sky), 3)) << "canopy at " << d << " m";
+
+  // Bird's eye: a canopy 5 m up over the robot and the path.
+  auto w2 = world([](double, double) { return 0.0; });
+  w2.meshes.push_back(quad({{-3, -3, 5}, {3, -3, 5}, {3, 3, 5}, {-3, 3, 5}}, 2));
+  SceneRenderer bev_renderer(320, 320, style);
+  bev_renderer.setWorld(w2, {kGrey, kRed, kBlue});
+  bev_renderer.setRepeatPath({{{-2, 1, 0}, {0, 255, 0}}, {{2, 1, 0}, {0, 255, 0}}});
+  BevCameraConfig bev;
+  bev.view_height_m = 16.0;
+  FrameContent frame;
+  frame.T_world_robot = SE3(SO3(), Vec3(0, 0, 0.3));
+  frame.repeat_points = 2;
+  const Camera top = bevCamera(bev, {{0, 0, 0.3}, 0.0}, 1.0);
+  const Rgb robot_top = lit(style.robot_color, shade(style, {0, 0, 1}));
+  const cv::Mat under = bev_renderer.render(top, frame);
+  EXPECT_FALSE(near(at(under, 160, 160), robot_top, 10)) << "depth-tested: the canopy tints the robot";
+  frame.overlays_on_top = true;
+  const cv::Mat over = bev_renderer.render(top, frame);
+  EXPECT_TRUE(near(at(over, 160, 160), robot_top)) << "overlays on top: the robot as is";
+  EXPECT_TRUE(near(at(over, 160 + 30, 160 - 20), {0, 255, 0}, 0)) << "repeat path at (1.5, 1) as is";
 }
 
 TEST_F(SceneRendererTest, SlopedTerrainIsShadedByItsNormalAfterDecimation) {
