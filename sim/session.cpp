@@ -16,6 +16,7 @@
 #include "sim/pilot.hpp"
 #include "sim/route_path.hpp"
 #include "sim/sensor_suite.hpp"
+#include "sim/yaml_reader.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -311,7 +312,12 @@ std::string optionalNumber(const std::optional<double>& v) {
 /// The scenario as run: the file's keys with the world made absolute and the CLI overrides (seed,
 /// repeat count) applied, so `rtr run RUN_DIR/scenario.yaml` runs the same session again.
 void writeResolvedScenario(const Scenario& sc, const fs::path& file) {
-  YAML::Node root = YAML::LoadFile(sc.file.string());
+  YamlReader reader = YamlReader::loadFile(sc.file);
+  for (const std::string& kv : sc.sets) {
+    const auto eq = kv.find('=');
+    reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  YAML::Node root = YAML::Clone(reader.node());
   root["world"] = sc.world_file.string();
   root["seed"] = sc.seed;
   if (root["phases"].size() == sc.phases.size()) {
@@ -386,7 +392,12 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
         if (scored(r.driver)) score.autonomous_distance_m += d;
       }
       if (e && scored(r.driver)) score.gt_errors.push_back(*e);
-      if (e && r.driver == Driver::kNavigator && std::abs(*e) > corridor_m + 0.1) ++score.corridor_breaches;
+      // Leaving the corridor while the Navigator drives; a robot standing where it was put (a
+      // start off the path, before the halt) has not left anything.
+      if (e && r.driver == Driver::kNavigator && std::abs(r.v) > 0.05 &&
+          std::abs(*e) > corridor_m + 0.1) {
+        ++score.corridor_breaches;
+      }
       std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f,%.4f,%.5f,%.4f,%s,%s\n", r.t_s, r.p.x(),
                     r.p.y(), r.p.z(), r.yaw, r.v, optionalNumber(e).c_str(), driverName(r.driver));
       out << line;
