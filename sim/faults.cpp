@@ -28,8 +28,32 @@ void checkProbability(double p, const char* key) {
 
 }  // namespace
 
+bool FaultConfig::changesWorld() const {
+  return !friction_patches.empty() || !obstacles.empty() || !moved_objects.empty();
+}
+
+int applyWorldFaults(const FaultConfig& config, worlds::WorldDescription& world) {
+  int edits = 0;
+  for (const worlds::FrictionPatch& p : config.friction_patches) {
+    worlds::addFrictionPatch(world, p);
+    ++edits;
+  }
+  for (const worlds::BoxObstacle& b : config.obstacles) {
+    worlds::addBoxObstacle(world, b);
+    ++edits;
+  }
+  for (std::size_t i = 0; i < config.moved_objects.size(); ++i) {
+    const MovedObjects& m = config.moved_objects[i];
+    const int moved = worlds::moveObjectsNear(world, m.center, m.radius_m, m.shift_m, m.yaw_rad);
+    checkConfig(moved > 0, "moved_objects[" + std::to_string(i) + "]",
+                "no object has its footprint centre within radius_m of center");
+    edits += moved;
+  }
+  return edits;
+}
+
 bool FaultConfig::any() const {
-  return radar_drop_probability > 0.0 || !radar_outages.empty() || radar_corrupt_probability > 0.0 ||
+  return changesWorld() || radar_drop_probability > 0.0 || !radar_outages.empty() || radar_corrupt_probability > 0.0 ||
          !gyro_outages.empty() || gyro_bias_step.at_s >= 0.0 || !gps_outages.empty() ||
          !nan_commands_at_s.empty();
 }

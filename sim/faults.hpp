@@ -10,13 +10,18 @@
 //   gps_outages              [{start_s, duration_s}]: the RTK receiver has no fix (scoring only);
 //   nan_commands_at_s        [t, ...]: the command sent to the drive at the first control tick at or
 //                            after t is NaN (the low-level controller must reject it).
-// Times are seconds since the start of the repeat. World faults (a low-friction patch, an obstacle
-// moved after the teach) change the world the repeat is simulated in (sim/session.cpp).
+// Times are seconds since the start of the repeat. World faults change the world the repeat is
+// simulated in (worlds/world_edits.hpp; both the radar and the vehicle see the change):
+//   friction_patches         [{center: [x, y], radius_m, friction}]: low-friction ground;
+//   obstacles                [{center: [x, y], size_m: [l, w, h], yaw_deg, material}]: new boxes;
+//   moved_objects            [{center: [x, y], radius_m, shift_m: [dx, dy], yaw_deg}]: the objects
+//                            whose footprint centre lies in the disc are moved after the teach.
 #include <cstdint>
 #include <vector>
 
 #include "autonomy/common/random.hpp"
 #include "sim/sensor_interfaces.hpp"
+#include "worlds/world_edits.hpp"
 
 namespace rtr::sim {
 
@@ -31,6 +36,13 @@ struct GyroBiasStep {
   double bias_radps = 0.0;
 };
 
+struct MovedObjects {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  ///< m, world frame.
+  double radius_m = 1.0;
+  Eigen::Vector2d shift_m = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+};
+
 struct FaultConfig {
   double radar_drop_probability = 0.0;
   std::vector<TimeWindow> radar_outages;
@@ -39,9 +51,17 @@ struct FaultConfig {
   GyroBiasStep gyro_bias_step;
   std::vector<TimeWindow> gps_outages;
   std::vector<double> nan_commands_at_s;
+  std::vector<worlds::FrictionPatch> friction_patches;
+  std::vector<worlds::BoxObstacle> obstacles;
+  std::vector<MovedObjects> moved_objects;
+  bool changesWorld() const;
   bool any() const;
   void validate() const;
 };
+
+/// The world of a repeat with the faults' edits applied; returns the number of edits made (a moved
+/// object that matches nothing throws ConfigError naming it: the scenario is wrong).
+int applyWorldFaults(const FaultConfig& config, worlds::WorldDescription& world);
 
 /// Counts of what was injected (recorded in metrics.json).
 struct FaultCounts {

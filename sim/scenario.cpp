@@ -26,6 +26,12 @@ void readPilot(const YamlReader& r, PilotConfig& c) {
   r.validate(c);
 }
 
+Eigen::Vector2d readXy(const YamlReader& r, const char* key) {
+  const auto v = r.require<std::vector<double>>(key);
+  if (v.size() != 2) r.fail(key, "expected 2 numbers [x, y] (m), got " + std::to_string(v.size()));
+  return {v[0], v[1]};
+}
+
 std::vector<TimeWindow> readWindows(const YamlReader& r, const char* key) {
   std::vector<TimeWindow> out;
   for (const auto& w : r.children(key)) {
@@ -48,6 +54,40 @@ void readFaults(const YamlReader& r, FaultConfig& c) {
   }
   c.gps_outages = readWindows(r, "gps_outages");
   r.read("nan_commands_at_s", c.nan_commands_at_s);
+  for (const auto& f : r.children("friction_patches")) {
+    worlds::FrictionPatch p;
+    p.name = "fault/friction_" + std::to_string(c.friction_patches.size());
+    p.center = readXy(f, "center");
+    p.radius_m = f.require<double>("radius_m", Range<double>::greaterThan(0.0));
+    p.friction = f.require<double>("friction", Range<double>::between(0.0, 2.0));
+    f.validate(p);
+    c.friction_patches.push_back(p);
+  }
+  for (const auto& o : r.children("obstacles")) {
+    worlds::BoxObstacle b;
+    b.name = "fault/obstacle_" + std::to_string(c.obstacles.size());
+    b.center = readXy(o, "center");
+    std::vector<double> size{b.size_m.x(), b.size_m.y(), b.size_m.z()};
+    o.read("size_m", size);
+    if (size.size() != 3) o.fail("size_m", "expected 3 numbers [length, width, height] (m)");
+    b.size_m = Vec3(size[0], size[1], size[2]);
+    double yaw_deg = 0.0;
+    o.read("yaw_deg", yaw_deg, Range<double>::between(-360.0, 360.0));
+    b.yaw_rad = yaw_deg * kDegToRad;
+    o.read("material", b.material);
+    o.validate(b);
+    c.obstacles.push_back(b);
+  }
+  for (const auto& m : r.children("moved_objects")) {
+    MovedObjects mo;
+    mo.center = readXy(m, "center");
+    mo.radius_m = m.require<double>("radius_m", Range<double>::greaterThan(0.0));
+    mo.shift_m = readXy(m, "shift_m");
+    double yaw_deg = 0.0;
+    m.read("yaw_deg", yaw_deg, Range<double>::between(-360.0, 360.0));
+    mo.yaw_rad = yaw_deg * kDegToRad;
+    c.moved_objects.push_back(mo);
+  }
   r.validate(c);
 }
 

@@ -560,7 +560,15 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       ++k;
       const auto phase_start = Clock::now();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
-      TeachRig rig = buildRig(sc, world, seed, T_world_start * phase.start_offset.toSE3());
+      // A world fault (moved objects, obstacles, ice) changes the world after the teach.
+      std::shared_ptr<SimWorld> repeat_world = world;
+      int world_edits = 0;
+      if (phase.faults.changesWorld()) {
+        worlds::WorldDescription changed = world->world;
+        world_edits = applyWorldFaults(phase.faults, changed);
+        repeat_world = buildSimWorld(std::move(changed));
+      }
+      TeachRig rig = buildRig(sc, repeat_world, seed, T_world_start * phase.start_offset.toSE3());
       FaultyGps gps(phase.faults, *rig.gps);
       Simulator sim(phaseSimConfig(sc), partsOf(rig, sc, &gps));
       Navigator nav(navigatorConfig(sc, options.software_version));
@@ -607,7 +615,8 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
                         {"fault_gyro_dropped", fc.gyro_dropped},
                         {"fault_gyro_biased", fc.gyro_biased},
                         {"fault_gps_blocked", gps.blocked()},
-                        {"fault_nan_commands", commands.injected()}};
+                        {"fault_nan_commands", commands.injected()},
+                        {"world_edits", world_edits}};
       if (r.status == RunStatus::kTimeLimit) score.outcome = "time_limit";
       score.index = k;
       score.label = phase.label;

@@ -46,6 +46,18 @@ phases:
   - kind: repeat
     label: start 0.8 m off
     start_offset: {y_m: 0.8}
+  # Keep going: wet, slippery ground (friction 0.2) across the path for 4 m; the MPC sees only the
+  # resulting motion.
+  - kind: repeat
+    label: low friction
+    faults:
+      friction_patches: [{center: [-8.0, -35.0], radius_m: 2.0, friction: 0.2}]
+  # Keep going: a parked car beside the path was moved 1.5 m away after the teach; the scene no
+  # longer matches the map there, the rest of the submap still does.
+  - kind: repeat
+    label: car moved
+    faults:
+      moved_objects: [{center: [-5.2, -29.6], radius_m: 1.5, shift_m: [0.0, 1.5]}]
 recording:
   radar: true
   points: false

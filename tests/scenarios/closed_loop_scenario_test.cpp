@@ -96,7 +96,7 @@ TEST(ClosedLoop, FaultsBehaveAsWrittenDown) {
   const fs::path out = scratch("faults");
   const SessionResult r = run(kRepo / "scenarios/ci/faults.yaml", out);
   ASSERT_EQ(r.status, RunStatus::kFinished);
-  ASSERT_EQ(r.repeats.size(), 7u);
+  ASSERT_EQ(r.repeats.size(), 9u);
   // label -> (interventions expected, the counter that shows the fault was injected)
   const std::map<std::string, std::pair<int, std::string>> expected = {
       {"radar dropout", {0, "fault_radar_dropped"}},
@@ -106,6 +106,8 @@ TEST(ClosedLoop, FaultsBehaveAsWrittenDown) {
       {"gps outage", {0, "fault_gps_blocked"}},
       {"nan command", {0, "rejected_commands"}},
       {"start 0.8 m off", {1, "halts"}},
+      {"low friction", {0, "world_edits"}},
+      {"car moved", {0, "world_edits"}},
   };
   for (const RepeatScore& rep : r.repeats) {
     SCOPED_TRACE(rep.label);
