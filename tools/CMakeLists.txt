@@ -12,9 +12,13 @@ add_custom_target(rtr_version_stamp
 file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
 rtr_add_library(rtr_tools_eval SOURCES ${eval_sources} DEPS rtr_autonomy_common)
 
+# Parameter sweeps: the plan (YAML through sim::YamlReader), the process runner, the merge.
+file(GLOB sweep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+rtr_add_library(rtr_tools_sweep SOURCES ${sweep_sources} DEPS rtr_sim nlohmann_json::nlohmann_json)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rtr ${cli_sources} ${version_cpp})
 add_dependencies(rtr rtr_version_stamp)
-target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_tools_eval CLI11::CLI11
+target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_tools_eval rtr_tools_sweep CLI11::CLI11
   nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 set_target_properties(rtr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -92,9 +92,16 @@ int runMain(int argc, char** argv) {
     return 2;
   }
 
+  // A command may also be a group ("sweep" and "sweep merge"): the deepest parsed one runs.
+  std::size_t chosen = commands.size();
   for (std::size_t k = 0; k < commands.size(); ++k) {
-    if (fullyParsed(app, registry[k].name)) return commands[k].second->run();
+    if (fullyParsed(app, registry[k].name) &&
+        (chosen == commands.size() ||
+         splitWords(registry[k].name).size() > splitWords(registry[chosen].name).size())) {
+      chosen = k;
+    }
   }
+  if (chosen < commands.size()) return commands[chosen].second->run();
   return 2;  // unreachable: require_subcommand(1)
 }
 
