@@ -109,8 +109,9 @@ class SweepCommand : public Command {
       seeds.insert(r.seed ? std::to_string(*r.seed) : "");
     }
     std::cerr << "rtr sweep " << plan.name << ": " << plan.runs.size() << " runs ("
-              << plan.param_sets << " parameter sets x " << scenarios.size() << " scenarios x "
-              << seeds.size() << " seeds)";
+              << plan.param_sets << (plan.param_sets == 1 ? " parameter set x " : " parameter sets x ")
+              << scenarios.size() << (scenarios.size() == 1 ? " scenario x " : " scenarios x ")
+              << seeds.size() << (seeds.size() == 1 ? " seed)" : " seeds)");
     if (shard.count > 1) {
       std::cerr << "; shard " << shard.index << "/" << shard.count << " (" << shard_source
                 << "): " << mine.size() << " runs";

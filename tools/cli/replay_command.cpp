@@ -1,0 +1,161 @@
+// rtr replay DATASET_DIR: the autonomy stack's teach on a recorded Boreas-layout sequence with no
+// simulator in the loop (DESIGN.md §1): navigation::Navigator in teach mode (radar extraction,
+// radar-gyro odometry, teach-map building), fed the way the robot's drivers deliver the data
+// (sequence_playback.hpp, the same playback as `rtr odometry`, so the odometry is the same).
+// OUT_DIR (built as OUT_DIR.partial-<pid>, renamed when complete):
+//   map.sqlite                  the teach map (`rtr map info` / `rtr map show` read it)
+//   odometry/<sequence>.txt     the Boreas odometry-benchmark file of the radar frame
+//   replay.json                 scans, odometry statuses, vertices, map size, wall time, drift
+// KITTI drift is printed when applanix/radar_poses.csv has a pose for every scan.
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "autonomy/navigation/navigator.hpp"
+#include "sim/autonomy_config.hpp"
+#include "sim/boreas_recorder.hpp"
+#include "sim/yaml_reader.hpp"
+#include "tools/cli/boreas_sequence.hpp"
+#include "tools/cli/command.hpp"
+#include "tools/cli/sequence_playback.hpp"
+#include "tools/cli/version.hpp"
+
+namespace rtr::cli {
+namespace {
+namespace fs = std::filesystem;
+
+/// runs/replay/<sequence>/<UTC yyyymmddThhmmssZ>, like `rtr run`'s run directories.
+fs::path defaultReplayDir(const std::string& sequence) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  return fs::path("runs") / "replay" / sequence / stamp;
+}
+
+/// The `autonomy.*` keys of `--set` (the scenario keys of sim/autonomy_config.hpp).
+void applySets(const std::vector<std::string>& sets, navigation::NavigatorConfig& config) {
+  if (sets.empty()) return;
+  sim::YamlReader root = sim::YamlReader::loadString("{}", "--set");
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError(s, "expected KEY=VALUE (e.g. autonomy.detector.bfar_b=300)", "--set");
+    }
+    root.set(s.substr(0, eq), s.substr(eq + 1));
+  }
+  if (const auto autonomy = root.optionalChild("autonomy")) sim::readAutonomyConfig(*autonomy, config);
+  root.finish();
+}
+
+class ReplayCommand : public Command {
+ public:
+  void configure(CLI::App& app) override {
+    app.add_option("dataset", dataset_, "Boreas-layout sequence folder (radar/, applanix/, ...)")
+        ->required();
+    app.add_option("-o,--output", output_,
+                   "output directory (default runs/replay/<sequence>/<UTC time>)");
+    app.add_option("--set", sets_, "override a stack setting as in a scenario's autonomy: section, "
+                   "e.g. autonomy.detector.bfar_b=300 (repeatable)");
+    app.add_flag("--no-gyro", no_gyro_, "radar-only odometry (no gyro factor, no extrapolation)");
+    addSegmentLengthsOption(app, drift_);
+    app.add_flag("--force", force_, "replace the output directory if it exists");
+    app.add_flag("--json", json_, "one JSON object on stdout (replay.json)");
+  }
+
+  int run() override {
+    if (!fs::is_directory(dataset_)) throw CommandFailure(dataset_ + ": no such folder");
+    const BoreasSequence seq = openBoreasSequence(dataset_);
+    fs::path dataset_path = fs::absolute(dataset_).lexically_normal();
+    if (dataset_path.filename().empty()) dataset_path = dataset_path.parent_path();
+    const std::string name = dataset_path.filename().string();
+
+    // The robot's calibration comes with the recording, as on the robot.
+    navigation::NavigatorConfig config;
+    config.odometry.T_robot_radar = seq.T_robot_radar;
+    config.odometry.C_robot_gyro = seq.T_robot_gyro.rotation();
+    applySets(sets_, config);
+    config.odometry.use_gyro = config.odometry.use_gyro && !no_gyro_ && !seq.gyro.empty();
+    config.map_name = name;
+    config.software_version = std::string(versionString()) + " (git " + gitRevision() + ")";
+
+    sim::AtomicDirectory out(output_.empty() ? defaultReplayDir(name) : fs::path(output_), force_);
+    navigation::Navigator navigator(config);
+    navigator.startTeach(out.path() / "map.sqlite");
+
+    std::vector<std::int64_t> stamps;
+    std::vector<SE3> est_radar;
+    std::map<std::string, int> statuses;
+    const auto wall_start = std::chrono::steady_clock::now();
+    playSequence(
+        seq, config.odometry.use_gyro, [&](const GyroSample& g) { navigator.onGyro(g); },
+        [&](const RadarScan& scan, std::int64_t us) {
+          navigator.onRadar(scan);
+          const navigation::NavigatorStatus status = navigator.status();
+          const odometry::OdometryResult& odo = *status.last_odometry;
+          ++statuses[odometry::toString(odo.status)];
+          stamps.push_back(us);
+          est_radar.push_back(odo.T_world_robot * config.odometry.T_robot_radar);
+        });
+    const int vertices = navigator.finishTeach();
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const fs::path odometry_file = fs::path("odometry") / (name + ".txt");
+    writeOdometryBenchmark(out.path() / odometry_file, stamps, est_radar);
+
+    const double duration_s =
+        stamps.size() > 1 ? static_cast<double>(stamps.back() - stamps.front()) * 1e-6 : 0.0;
+    nlohmann::json j;
+    j["dataset"] = dataset_;
+    j["output"] = out.finalPath().string();
+    j["gyro"] = config.odometry.use_gyro;
+    j["detector"] = radar::toString(config.extraction.detector.method);
+    j["scans"] = stamps.size();
+    j["statuses"] = statuses;
+    j["map"] = "map.sqlite";
+    j["map_vertices"] = vertices;
+    j["map_bytes"] = fs::file_size(out.path() / "map.sqlite");
+    j["odometry_file"] = odometry_file.string();
+    j["sequence_duration_s"] = duration_s;
+    j["wall_time_s"] = wall_s;
+    j["real_time_factor"] = wall_s > 0.0 ? duration_s / wall_s : 0.0;
+    addDrift(j, seq, stamps, est_radar, drift_, "rtr replay");
+    {
+      std::ofstream f(out.path() / "replay.json");
+      f << j.dump(2) << "\n";
+      if (!f) throw CommandFailure((out.path() / "replay.json").string() + ": write failed");
+    }
+    out.commit();
+
+    if (json_) {
+      std::cout << j.dump() << "\n";
+      return 0;
+    }
+    std::cout << "replay: " << stamps.size() << " scans of " << dataset_ << " (" << duration_s
+              << " s) in " << wall_s << " s wall (" << j["real_time_factor"].get<double>()
+              << "x real time)\n";
+    for (const auto& [status, n] : statuses) std::cout << "  " << status << ": " << n << "\n";
+    std::cout << "  teach map: " << vertices << " vertices, " << j["map_bytes"].get<std::uintmax_t>()
+              << " bytes\n"
+              << driftLine(j) << "output: " << out.finalPath().string() << "\n";
+    return 0;
+  }
+
+ private:
+  std::string dataset_, output_;
+  std::vector<std::string> sets_;
+  eval::DriftOptions drift_;
+  bool no_gyro_ = false, force_ = false, json_ = false;
+};
+
+}  // namespace
+
+RTR_REGISTER_COMMAND(ReplayCommand, "replay",
+                     "the stack's teach (odometry, teach map) on a recorded Boreas-layout sequence");
+
+}  // namespace rtr::cli
