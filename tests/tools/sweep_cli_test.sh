@@ -37,7 +37,7 @@ grid:
 YAML
 out=$("$rtr" sweep "$tmp/tiny.yaml" -o "$tmp/sw" --dry-run); check "dry run" 0 $?
 [[ $(wc -l <<<"$out") == 2 ]] || { echo "FAIL: dry run printed: $out"; fail=1; }
-has "dry run command" "run $PWD/scenarios/ci/short_repeat.yaml --repeats 1 --set phases[0].pilot.distance_m=12 --set autonomy.detector.bfar_b=400 -o $tmp/sw/runs/0001-" "$out"
+has "dry run command" "run $PWD/scenarios/ci/short_repeat.yaml --repeats 1 --set phases[0].pilot.distance_m=12 --set autonomy.detector.bfar_b=400 --no-report -o $tmp/sw/runs/0001-" "$out"
 
 err=$("$rtr" sweep "$tmp/tiny.yaml" -o "$tmp/sw" --shard 1/2 2>&1 >/dev/null); check "shard 1/2" 0 $?
 has "shard line" "shard 1/2 (--shard): 1 runs" "$err"

@@ -214,6 +214,7 @@ std::vector<std::string> SweepRun::runArguments() const {
   if (seed) args.insert(args.end(), {"--seed", std::to_string(*seed)});
   if (repeats) args.insert(args.end(), {"--repeats", std::to_string(*repeats)});
   for (const std::string& s : sets()) args.insert(args.end(), {"--set", s});
+  if (!report) args.emplace_back("--no-report");
   return args;
 }
 
@@ -273,6 +274,8 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
       seeds.emplace_back(list[i]);
     }
   }
+  bool report = false;
+  root.read("report", report);
   std::optional<int> repeats;
   if (int r = 0; root.read("repeats", r, sim::Range<int>::between(0, 100))) repeats = r;
 
@@ -353,6 +356,7 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
         run.repeats = repeats;
         run.fixed = fixed;
         run.params = values;
+        run.report = report;
         run.id = runId(run);
         // The overrides do not depend on the seed: check each (set, scenario) once.
         if (seed == seeds.front()) checkAgainstScenario(run, sources, scenarios[s].location);
@@ -427,6 +431,7 @@ nlohmann::ordered_json planToJson(const SweepPlan& plan) {
     j["repeats"] = r.repeats ? J(*r.repeats) : J(nullptr);
     j["fixed"] = pairs(r.fixed);
     j["params"] = pairs(r.params);
+    j["report"] = r.report;
     runs.push_back(std::move(j));
   }
   J j;
@@ -466,6 +471,7 @@ SweepPlan planFromJson(const nlohmann::ordered_json& j, const std::string& label
       if (!r.at("repeats").is_null()) run.repeats = r.at("repeats").get<int>();
       run.fixed = pairs(r.at("fixed"));
       run.params = pairs(r.at("params"));
+      run.report = r.value("report", false);
       plan.runs.push_back(std::move(run));
     }
     return plan;

@@ -7,6 +7,8 @@
 //   seeds: [11, 12]                       # optional: --seed of every run (default: the scenario's)
 //   repeats: 2                            # optional: --repeats of every run (default: the scenario's)
 //   set: {recording.points: false}        # optional: overrides applied to every run
+//   report: false                         # optional: report.html per run (default false: rtr run
+//                                         # --no-report; `rtr report RUN_DIR` makes one later)
 //   grid:                                 # every combination (the last key varies fastest)...
 //     autonomy.detector.bfar_b: [250, 316, 400]
 //     autonomy.mpc.weights.position: [5, 10, 20]
@@ -56,11 +58,13 @@ struct SweepRun {
   std::optional<int> repeats;           ///< --repeats (unset: the scenario's own).
   std::vector<Override> fixed;          ///< The sweep's `set:` overrides.
   std::vector<Override> params;         ///< The varied parameters, in sweep-file order.
+  bool report = false;                  ///< Let rtr run write report.html (not part of the id:
+                                        ///< the report does not change the results).
 
   /// All --set overrides of the run (fixed, then varied).
   std::vector<std::string> sets() const;
   /// Arguments of `rtr` for this run, without the output directory: run SCENARIO [--seed S]
-  /// [--repeats R] [--set K=V]...
+  /// [--repeats R] [--set K=V]... [--no-report]
   std::vector<std::string> runArguments() const;
 };
 

@@ -66,14 +66,14 @@ TEST(SweepPlan, GridCrossesEveryValueWithScenariosAndSeedsLastKeyFastest) {
             (std::vector<std::string>{"run", r.scenario_file.string(), "--seed", "12", "--repeats", "1",
                                       "--set", "recording.points=false", "--set",
                                       "autonomy.detector.bfar_b=250", "--set",
-                                      "autonomy.mpc.weights.position=20"}));
+                                      "autonomy.mpc.weights.position=20", "--no-report"}));
   EXPECT_EQ(plan.rank_metric, "summary.gt_lateral_rmse_m");
   EXPECT_EQ(plan.rank_order, RankOrder::kAscending);
 }
 
 TEST(SweepPlan, WithoutParametersTheRunsAreScenariosTimesSeeds) {
   const SweepPlan plan = parse(
-      "scenarios: [../ci/short_repeat.yaml, ../ci/faults.yaml]\n"
+      "scenarios: [../ci/short_repeat.yaml, ../ci/faults.yaml]\nreport: false\n"
       "rank: {metric: summary.autonomy_rate, order: descending}\n");
   EXPECT_EQ(plan.name, "test_sweep");
   EXPECT_EQ(plan.param_sets, 1);
@@ -82,7 +82,7 @@ TEST(SweepPlan, WithoutParametersTheRunsAreScenariosTimesSeeds) {
   EXPECT_FALSE(plan.runs[0].repeats.has_value());
   EXPECT_EQ(plan.runs[1].scenario, "../ci/faults.yaml");
   EXPECT_EQ(plan.runs[1].runArguments(),
-            (std::vector<std::string>{"run", plan.runs[1].scenario_file.string()}));
+            (std::vector<std::string>{"run", plan.runs[1].scenario_file.string(), "--no-report"}));
   EXPECT_EQ(plan.rank_order, RankOrder::kDescending);
   EXPECT_EQ(plan.rank_metric, "summary.autonomy_rate");
 }
@@ -201,6 +201,10 @@ TEST(SweepPlan, RunIdsAreStableAndNameWhatTheRunDoes) {
   const SweepPlan more_repeats = parse(text.substr(0, text.find("repeats: 1")) + "repeats: 2" +
                                        text.substr(text.find("repeats: 1") + 10));
   EXPECT_NE(more_repeats.runs[0].id, plan.runs[0].id);
+  // A report does not change the results: same id, without --no-report.
+  const SweepPlan reported = parse(text + "report: true\n");
+  EXPECT_EQ(reported.runs[0].id, plan.runs[0].id);
+  EXPECT_EQ(reported.runs[0].runArguments().back(), "autonomy.mpc.weights.position=5");
 }
 
 TEST(SweepPlan, PlanJsonRoundTrips) {
@@ -235,8 +239,8 @@ TEST(SweepPlan, BadSweepFilesSayWhereAndWhat) {
   EXPECT_EQ(errorOf("scenarios: [../ci/short_repeat.yaml, ../ci/../ci/short_repeat.yaml]\n"),
             F + ":1:38: scenarios[1]: listed twice (also scenarios[0])");
   EXPECT_EQ(errorOf(S + "grdi: {a.b: [1]}\n"),
-            F + ":2:1: grdi: unknown key (known here: grid, name, random, rank, repeats, scenarios, "
-                "seeds, set)");
+            F + ":2:1: grdi: unknown key (known here: grid, name, random, rank, repeats, report, "
+                "scenarios, seeds, set)");
   EXPECT_EQ(errorOf(S + "seeds: [1, 2, 1]\n"), F + ":2:1: seeds: seed 1 is listed twice");
   EXPECT_EQ(errorOf(S + "seeds: [1, -2]\n"),
             F + ":2:12: seeds[1]: expected a non-negative integer, got \"-2\"");

@@ -116,7 +116,7 @@ TEST_F(SweepRunnerTest, RunsEveryRunRecordsFailuresAndResumesWithoutRedoingFinis
   const std::string failed = read(sweep_dir_ / "runs" / (p.runs[2].id + ".failed"));
   const std::string expected_head = "run " + p.runs[2].id + " failed: exit code 3\ncommand: " +
                                     fake_.string() + " run " + p.runs[2].scenario_file.string() +
-                                    " --seed 1 --set autonomy.detector.bfar_b=999 -o " +
+                                    " --seed 1 --set autonomy.detector.bfar_b=999 --no-report -o " +
                                     (sweep_dir_ / "runs" / p.runs[2].id).string() + " --quiet\n";
   EXPECT_EQ(failed.substr(0, expected_head.size()), expected_head) << failed;
   EXPECT_NE(failed.find("stderr (last 20 lines of " + p.runs[2].id +
