@@ -2,6 +2,9 @@
 # datasets (label long).
 rtr_add_test(teach_dataset_scenario_test SOURCES teach_dataset_scenario_test.cpp DEPS rtr_sim
   LABELS scenario)
+rtr_add_test(route_teach_scenario_test SOURCES route_teach_scenario_test.cpp DEPS rtr_sim
+  LABELS scenario)
+rtr_add_test(route_teach_long_test SOURCES route_teach_long_test.cpp DEPS rtr_sim LABELS long)
 add_test(NAME cli.dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh $<TARGET_FILE:rtr>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.dataset PROPERTIES LABELS unit)
@@ -13,4 +16,12 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     COMMAND bash -c "out=$(mktemp -d) && $<TARGET_FILE:rtr> dataset scenarios/${route}.yaml -o $out/seq --json --quiet; code=$?; rm -rf $out; exit $code"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(dataset.${route} PROPERTIES LABELS long)
+endforeach()
+rtr_add_test(closed_loop_scenario_test SOURCES closed_loop_scenario_test.cpp DEPS rtr_sim
+  LABELS scenario)
+foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
+  add_test(NAME run.${route}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(run.${route} PROPERTIES LABELS long TIMEOUT 7200)
 endforeach()
