@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "autonomy/common/config_error.hpp"
-#include "sensors/radar/huffman_deflate.hpp"
 
 namespace rtr::sensors {
 namespace {
@@ -162,6 +161,26 @@ void closeChunk(std::vector<std::uint8_t>& out, std::size_t start, const char* t
   putBigEndian32(out, static_cast<std::uint32_t>(crc));
 }
 
+// zlib's Huffman-only deflate (level 1, Z_HUFFMAN_ONLY: speckle has no repeats worth searching
+// for), one stream per thread, reset for each image: a dataset writes thousands of scans, and
+// deflateInit2 allocates and clears its window and hash tables every time.
+struct ZlibHuffmanStream {
+  z_stream stream{};
+  bool ok = false;
+  ZlibHuffmanStream() {
+    ok = deflateInit2(&stream, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_HUFFMAN_ONLY) == Z_OK;
+  }
+  ~ZlibHuffmanStream() {
+    if (ok) deflateEnd(&stream);
+  }
+  ZlibHuffmanStream(const ZlibHuffmanStream&) = delete;
+  ZlibHuffmanStream& operator=(const ZlibHuffmanStream&) = delete;
+  static ZlibHuffmanStream& forThisThread() {
+    thread_local ZlibHuffmanStream zs;
+    return zs;
+  }
+};
+
 }  // namespace
 
 void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
@@ -205,8 +224,18 @@ void writeNoisyGray8PngAtomically(const std::filesystem::path& path, int rows, i
   }
   closeChunk(out, start, "IHDR");
   start = out.size();
-  out.resize(start + 8);
-  appendHuffmanOnlyZlib(filtered.data(), filtered.size(), out);
+  ZlibHuffmanStream& zs = ZlibHuffmanStream::forThisThread();
+  if (!zs.ok) fail(path, "cannot encode PNG: zlib initialisation failed");
+  if (deflateReset(&zs.stream) != Z_OK) fail(path, "cannot encode PNG: zlib reset failed");
+  const uLong bound = deflateBound(&zs.stream, static_cast<uLong>(filtered.size()));
+  out.resize(start + 8 + bound);
+  zs.stream.next_in = filtered.data();
+  zs.stream.avail_in = static_cast<uInt>(filtered.size());
+  zs.stream.next_out = out.data() + start + 8;
+  zs.stream.avail_out = static_cast<uInt>(bound);
+  if (deflate(&zs.stream, Z_FINISH) != Z_STREAM_END)
+    fail(path, "cannot encode PNG: zlib deflate failed");
+  out.resize(start + 8 + zs.stream.total_out);
   closeChunk(out, start, "IDAT");
   start = out.size();
   out.resize(start + 8);

@@ -19,10 +19,11 @@ cv::Mat readGray8Png(const std::filesystem::path& path);
 void writePngAtomically(const std::filesystem::path& path, const cv::Mat& image);
 
 /// The PNG writer for radar scans (8-bit single-channel images of speckled noise): every row with
-/// the Sub filter, then deflate with Huffman coding only (huffman_deflate.hpp: speckle has no
-/// repeats worth finding). On a 400 x 1723 simulated scan, file writing included: 1.4 ms of CPU
-/// against 21 ms for writePngAtomically, and the file 8% smaller (388 kB against 421 kB). Any PNG
-/// reader decodes it. Throws ConfigError(path, message).
+/// the Sub filter, then zlib deflate with Huffman coding only (Z_HUFFMAN_ONLY: speckle has no
+/// repeats worth searching for). On a 400 x 1723 simulated Parking Loop scan: 4.8 ms of CPU for
+/// the deflate against 8.6 ms for zlib level 1 with string matching, and the file 7% smaller
+/// (390 kB against 419 kB); writePngAtomically (OpenCV) stays the general writer. Any PNG reader
+/// decodes it. Throws ConfigError(path, message).
 void writeNoisyGray8PngAtomically(const std::filesystem::path& path, const cv::Mat& image);
 /// The same for a rows x width image given row by row: fill_row(r, out) writes row r's `width`
 /// bytes to `out` (no image is assembled first).
