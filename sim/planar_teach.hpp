@@ -1,8 +1,10 @@
 #pragma once
 // Drives through a PlanarScene for tests and benchmarks of mapping and localization before
 // the closed loop exists. Odometry is the true pose composed with seeded per-scan increment noise;
-// the sliding map is the last 3 scans at one point per 0.5 m voxel in the odometry frame
-// (REFERENCE.md §1.2), which is what the real odometry hands over.
+// each frame carries the scan (robot frame) and a sliding map of the last 3 scans at one point per
+// 0.5 m voxel in the odometry frame (REFERENCE.md §1.2's nominal map; the real odometry's voxels
+// keep their first point for as long as they are re-observed, see
+// mapping::TeachMapConfig::submap_source).
 #include <deque>
 #include <vector>
 
@@ -58,9 +60,11 @@ inline mapping::TeachMap teach(const PlanarDrive& d, const mapping::TeachMapConf
     std::vector<Vec2> all;
     for (const auto& w : window) all.insert(all.end(), w.begin(), w.end());
     const std::vector<Vec3> map_points = toVec3(voxelFilter(all, 0.5));
+    const std::vector<Vec3> scan_points = toVec3(d.scans[k]);
     mapping::OdometryFrame f;
     f.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
     f.T_world_robot = d.odometry[k].toSE3();
+    f.scan_points_robot = scan_points;
     f.map_points_world = map_points;
     builder.add(f);
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <unordered_set>
 #include <vector>
 
 namespace rtr::mapping {
@@ -19,6 +20,8 @@ void TeachMapConfig::validate() const {
   checkConfig(submap_rotation_deg > 0.0, "submap_rotation_deg", "must be > 0");
   checkConfig(submap_max_range_m > 0.0 && submap_max_range_m <= Submap::kMaxAbsCoordinateM,
               "submap_max_range_m", "must be in (0, 327.67] m (the int16 storage range)");
+  checkConfig(submap_scans >= 1, "submap_scans", "must be >= 1");
+  checkConfig(submap_voxel_m >= 0.0, "submap_voxel_m", "must be >= 0 (0 keeps every point)");
   checkConfig(edge_translation_sigma_fraction >= 0.0, "edge_translation_sigma_fraction", "must be >= 0");
   checkConfig(edge_translation_sigma_floor_m > 0.0, "edge_translation_sigma_floor_m", "must be > 0");
   checkConfig(edge_rotation_sigma_rad_per_m >= 0.0, "edge_rotation_sigma_rad_per_m", "must be >= 0");
@@ -40,14 +43,33 @@ Mat6 TeachMapBuilder::modelCovariance(const SE3& T_from_to) const {
 }
 
 SubmapId TeachMapBuilder::makeSubmap(VertexId vertex, const SE3& T_world_vertex,
-                                     std::span<const Vec3> points_world) {
+                                     std::span<const Vec3> map_points_world) {
   const SE3 T_vertex_world = T_world_vertex.inverse();
   const double max2 = config_.submap_max_range_m * config_.submap_max_range_m;
   std::vector<Vec2> points;
-  points.reserve(points_world.size());
-  for (const Vec3& p_world : points_world) {
+  auto keep = [&](const Vec3& p_world) {
     const Vec3 p = T_vertex_world * p_world;
     if (p.head<2>().squaredNorm() <= max2) points.push_back(p.head<2>());
+  };
+  if (config_.submap_source == TeachMapConfig::SubmapSource::kSlidingMap) {
+    points.reserve(map_points_world.size());
+    for (const Vec3& p : map_points_world) keep(p);
+  } else {
+    // One point per cell of the vertex frame, the newest scan's first: deterministic.
+    std::unordered_set<std::uint64_t> cells;
+    const double inv = config_.submap_voxel_m > 0.0 ? 1.0 / config_.submap_voxel_m : 0.0;
+    for (const std::vector<Vec3>& scan : recent_scans_world_) {
+      for (const Vec3& p : scan) {
+        const std::size_t before = points.size();
+        keep(p);
+        if (points.size() == before || inv == 0.0) continue;
+        const Vec2& q = points.back();
+        const auto cx = static_cast<std::int64_t>(std::floor(q.x() * inv));
+        const auto cy = static_cast<std::int64_t>(std::floor(q.y() * inv));
+        const std::uint64_t key = (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+        if (!cells.insert(key).second) points.pop_back();
+      }
+    }
   }
   const auto id = static_cast<SubmapId>(map_.submaps.size());
   map_.submaps.push_back(Submap::fromPoints(id, vertex, points));
@@ -68,6 +90,13 @@ TeachUpdate TeachMapBuilder::add(const OdometryFrame& frame) {
     }
   }
   last_T_world_robot_ = frame.T_world_robot;
+  if (config_.submap_source == TeachMapConfig::SubmapSource::kRecentScans && !frame.scan_points_robot.empty()) {
+    std::vector<Vec3> world;
+    world.reserve(frame.scan_points_robot.size());
+    for (const Vec3& p : frame.scan_points_robot) world.push_back(frame.T_world_robot * p);
+    recent_scans_world_.push_front(std::move(world));
+    while (static_cast<int>(recent_scans_world_.size()) > config_.submap_scans) recent_scans_world_.pop_back();
+  }
   if (graph.numVertices() > 0) {
     const Vertex& last = graph.vertices().back();
     const SE3 T_last_robot = last.T_world_vertex.inverse() * frame.T_world_robot;

@@ -3,13 +3,26 @@
 // submaps (REFERENCE.md §1.3). It does no I/O: after each add() the caller persists what was added
 // (MapWriter::appendVertex), so a crash loses at most the vertex being written.
 //
-// Input per scan: the odometry's T_world_robot at the scan stamp and its sliding map (points in the
-// odometry frame `world`, m). A vertex is made when the robot has moved >= 0.3 m or turned >= 10 deg
-// since the last vertex; that vertex takes a new submap (the sliding map expressed in its frame)
-// when it is > 1.5 m or > 30 deg from the vertex of the last submap. Every other vertex points to
-// the last submap.
+// Input per scan: the odometry's T_world_robot at the scan stamp, the scan's motion-compensated
+// points (robot frame) and the odometry's sliding map (points in the odometry frame `world`, m). A
+// vertex is made when the robot has moved >= 0.3 m or turned >= 10 deg since the last vertex; that
+// vertex takes a new submap when it is > 1.5 m or > 30 deg from the vertex of the last submap.
+// Every other vertex points to the last submap.
+//
+// What a submap holds (TeachMapConfig::submap_source): by default the last `submap_scans` scans,
+// each placed with the odometry pose of its own stamp, expressed in the new vertex's frame, one
+// point per `submap_voxel_m` cell (newest scan first). REFERENCE.md §1.3 copies the odometry's
+// sliding map instead (kSlidingMap, kept for comparison), but that map keeps the first point of a
+// voxel for as long as the voxel is re-observed (KISS-ICP): a wall in view for 30 m is still
+// represented by where the odometry placed it 30 m ago, so the teach odometry's drift over that
+// distance (1.5-2 % sideways on the simulated Parking Loop) misplaces it against the vertex frame
+// by centimetres to decimetres, and the repeat localization inherits the error as a bias. The
+// last three scans (0.75 s, 0.75 m at 1 m/s) are placed with poses that are consistent to
+// millimetres.
+#include <deque>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/mapping/teach_map.hpp"
@@ -23,9 +36,20 @@ struct TeachMapConfig {
   /// Submap spacing (REFERENCE.md §1.3), measured from the vertex of the last submap.
   double submap_translation_m = 1.5;
   double submap_rotation_deg = 30.0;
-  /// Sliding-map points farther than this from the new submap vertex are not copied (m). 80 m
-  /// keeps every return of the 75 m radar range used in the field experiments.
+  /// Points farther than this from the new submap vertex are not kept (m). 80 m keeps every
+  /// return of the 75 m radar range used in the field experiments.
   double submap_max_range_m = 80.0;
+  enum class SubmapSource {
+    kRecentScans,  ///< The last submap_scans scans of the odometry frames (the default).
+    kSlidingMap,   ///< A copy of the odometry's sliding map (REFERENCE.md §1.3 literally).
+  };
+  SubmapSource submap_source = SubmapSource::kRecentScans;
+  /// kRecentScans: scans kept (3 = the 0.75 s span the sliding map nominally covers; measured on
+  /// the simulated Parking Loop, 2..5 localize within 0.3 cm of each other, and 3 keeps maps at
+  /// 4.6 MB/km, under the 5 MB/km budget) and the cell of the one point kept per cell (m): 0.5,
+  /// the sliding map's voxel, so a submap costs what a sliding-map copy costs.
+  int submap_scans = 3;
+  double submap_voxel_m = 0.5;
   /// Edge covariance model when the odometry gives none: sigma = floor + fraction * distance
   /// for translation (1% drift: published radar odometry is 0.6-2%, REFERENCE.md §4) and
   /// sigma = floor + rate * distance for rotation (0.01 deg/m).
@@ -41,6 +65,9 @@ struct TeachMapConfig {
 struct OdometryFrame {
   Time stamp;
   SE3 T_world_robot;                        ///< Odometry estimate at the scan stamp.
+  /// The scan's points, motion-compensated to the stamp, robot frame (m); empty when the odometry
+  /// rejected the scan (kRecentScans then skips it).
+  std::span<const Vec3> scan_points_robot;
   std::span<const Vec3> map_points_world;   ///< The sliding map, odometry frame (m).
   /// Covariance of the motion since the previous frame ([rho; phi], robot frame), if the odometry
   /// provides it; edges then compound these instead of using the config's model.
@@ -64,10 +91,11 @@ class TeachMapBuilder {
 
  private:
   Mat6 modelCovariance(const SE3& T_from_to) const;
-  SubmapId makeSubmap(VertexId vertex, const SE3& T_world_vertex, std::span<const Vec3> points_world);
+  SubmapId makeSubmap(VertexId vertex, const SE3& T_world_vertex, std::span<const Vec3> map_points_world);
 
   TeachMapConfig config_;
   TeachMap map_;
+  std::deque<std::vector<Vec3>> recent_scans_world_;  // newest first (kRecentScans)
   SubmapId last_submap_ = -1;
   SE3 last_T_world_robot_;                  // pose of the previous frame
   Mat6 pending_covariance_ = Mat6::Zero();  // compounded increments since the last vertex

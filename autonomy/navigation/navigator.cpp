@@ -140,19 +140,21 @@ const mapping::TeachMap* Navigator::map() const {
   return repeat_map_.get();
 }
 
-PointCloud Navigator::robotFramePoints(const PointCloud& radar_points, Time stamp) const {
+std::vector<Vec3> Navigator::robotFramePoints(const PointCloud& radar_points, Time stamp) const {
   // Motion compensation: each point moved from its azimuth's robot pose to the scan stamp's.
-  PointCloud out;
-  out.stamp = stamp;
-  out.frame = "robot";
-  out.points.reserve(radar_points.points.size());
+  std::vector<Vec3> out;
+  out.reserve(radar_points.points.size());
   const SE3 T_robot_world = odometry_->T_world_robot(stamp).inverse();
   const SE3& T_robot_radar = config_.odometry.T_robot_radar;
+  // The points of one azimuth share its stamp (and come together): one pose per azimuth.
+  std::optional<Time> last_stamp;
+  SE3 T;
   for (const Point& p : radar_points.points) {
-    const SE3 T = T_robot_world * odometry_->T_world_robot(p.stamp) * T_robot_radar;
-    Point q = p;
-    q.xyz = T.rotation().matrix() * p.xyz + T.translation();
-    out.points.push_back(q);
+    if (!last_stamp || p.stamp != *last_stamp) {
+      T = T_robot_world * odometry_->T_world_robot(p.stamp) * T_robot_radar;
+      last_stamp = p.stamp;
+    }
+    out.push_back(T.rotation().matrix() * p.xyz + T.translation());
   }
   return out;
 }
@@ -178,9 +180,14 @@ void Navigator::onRadar(const RadarScan& scan) {
 
   if (status_.state == NavigatorState::kTeach) {
     const std::vector<Vec3> map_points = odometry_->map().points();
+    // A rejected scan's pose is the odometry's prior: its points are not placed well enough for
+    // a submap (the sliding map skips them too).
+    const std::vector<Vec3> scan_points =
+        odo.accepted() ? robotFramePoints(points, scan.stamp) : std::vector<Vec3>{};
     mapping::OdometryFrame frame;
     frame.stamp = scan.stamp;
     frame.T_world_robot = odo.T_world_robot;
+    frame.scan_points_robot = scan_points;
     frame.map_points_world = map_points;
     const mapping::TeachUpdate update = builder_->add(frame);
     if (update.vertex_added) writer_->appendVertex(builder_->map(), update.vertex);
@@ -189,10 +196,7 @@ void Navigator::onRadar(const RadarScan& scan) {
   }
 
   // Repeat (and halted: keep localizing so the estimate stays current for the pilot's return).
-  const PointCloud robot_points = robotFramePoints(points, scan.stamp);
-  std::vector<Vec3> xyz;
-  xyz.reserve(robot_points.points.size());
-  for (const Point& p : robot_points.points) xyz.push_back(p.xyz);
+  const std::vector<Vec3> xyz = robotFramePoints(points, scan.stamp);
   localization::LocalizationInput input;
   input.stamp = scan.stamp;
   input.T_odom_robot = odo.T_world_robot;

@@ -146,7 +146,8 @@ class Navigator {
     localization::LocalizationResult result;
     SE3 T_odom_robot;  // odometry pose at the localized scan's stamp
   };
-  PointCloud robotFramePoints(const PointCloud& radar_points, Time stamp) const;
+  /// The points of a scan in the robot frame at `stamp`, motion-compensated with the odometry.
+  std::vector<Vec3> robotFramePoints(const PointCloud& radar_points, Time stamp) const;
   void applyReadyLocalizations(Time t);
   void halt(HaltReason reason);
 

@@ -130,11 +130,18 @@ TEST_F(MapStoreTest, NeverOverwritesAMap) {
   }
 }
 
+// The synthetic teaches below hand over their points as the odometry's sliding map.
+TeachMapConfig slidingMapConfig() {
+  TeachMapConfig c;
+  c.submap_source = TeachMapConfig::SubmapSource::kSlidingMap;
+  return c;
+}
+
 // A long synthetic teach (straight line, a vertex every 0.3 m, 1000-point submaps every 1.5 m),
 // so that a writer is still busy when it is killed.
 TeachMap longMap() {
   Rng rng = makeRng(3, "test/map_store/long_map");
-  TeachMapBuilder b(TeachMapConfig{}, {"test", "long"});
+  TeachMapBuilder b(slidingMapConfig(), {"test", "long"});
   std::vector<Vec3> pts(1000);
   for (int k = 0; k < 20000; ++k) {
     OdometryFrame f;
@@ -265,7 +272,7 @@ TEST_F(MapStoreTest, MapSizeOfAParkingLotTeachIsAtMostFiveMegabytesPerKilometre)
 // and 1500 points per submap, spread over the 70 m radar disc (a clutter-rich scene).
 TEST_F(MapStoreTest, MapSizeOfADenseTeachIsAtMostFiveMegabytesPerKilometre) {
   Rng rng = makeRng(4, "test/map_store/dense");
-  TeachMapBuilder b(TeachMapConfig{}, {"test", "dense"});
+  TeachMapBuilder b(slidingMapConfig(), {"test", "dense"});
   std::vector<Vec3> pts(1500);
   for (int k = 0; k < 1700; ++k) {  // 510 m
     OdometryFrame f;

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "autonomy/mapping/teach_map_builder.hpp"
+#include "autonomy/odometry/voxel_map.hpp"
 #include "sim/planar_teach.hpp"
 
 namespace rtr::mapping {
@@ -78,7 +81,9 @@ TEST(TeachMapBuilder, VertexAndSubmapSpacingFollowTheThresholds) {
 }
 
 TEST(TeachMapBuilder, SubmapIsTheSlidingMapInTheVertexFrame) {
-  TeachMapBuilder b;
+  TeachMapConfig cfg;
+  cfg.submap_source = TeachMapConfig::SubmapSource::kSlidingMap;
+  TeachMapBuilder b(cfg);
   const std::vector<Vec3> world = {{10.0, 2.0, 0.0}, {-5.0, 1.0, 0.3}, {200.0, 0.0, 0.0}};
   OdometryFrame f;
   f.T_world_robot = SE3::fromXyYaw(3.0, 1.0, std::numbers::pi / 2);
@@ -92,6 +97,140 @@ TEST(TeachMapBuilder, SubmapIsTheSlidingMapInTheVertexFrame) {
   EXPECT_NEAR(s.points[0].y(), 8.0, 1e-12);
   EXPECT_NEAR(s.points[1].x(), 1.0, 1e-12);
   EXPECT_NEAR(s.points[1].y(), -7.0, 1e-12);
+}
+
+TEST(TeachMapBuilder, SubmapIsTheLastScansInTheVertexFrame) {
+  TeachMapConfig cfg;
+  cfg.submap_scans = 2;
+  TeachMapBuilder b(cfg);
+  // Four frames 5 cm apart (vertex 0 at the first), then one 2 m on that makes vertex 1 and a
+  // submap: it holds the last two scans only, each placed with its own pose. Scan k sees one point
+  // 5 m ahead and one at (1, 10 + k).
+  const std::vector<Vec3> sliding = {{100.0, 0.0, 0.0}};  // not used by kRecentScans
+  for (int k = 0; k < 5; ++k) {
+    const std::vector<Vec3> scan = {{5.0, 0.0, 0.0}, {1.0, 10.0 + k, 0.0}};
+    OdometryFrame f;
+    f.stamp = Time::fromMillis(250 * k);
+    f.T_world_robot = SE3::fromXyYaw(k < 4 ? 0.05 * k : 2.0, 0.0, 0.0);
+    f.scan_points_robot = scan;
+    f.map_points_world = sliding;
+    b.add(f);
+  }
+  const TeachMap& map = b.map();
+  ASSERT_EQ(map.graph.numVertices(), 2u);
+  ASSERT_EQ(map.submaps.size(), 2u);
+  ASSERT_EQ(map.submaps[0].points.size(), 2u);  // vertex 0: its own scan
+  // Vertex 1 at x = 2: scan 4 gives (5, 0) and (1, 14); scan 3 (at x = 0.15) gives (3.15, 0) and
+  // (-0.85, 13). No two share a 0.5 m cell. Sorted by (x, y).
+  const std::vector<Vec2> expected = {{-0.85, 13.0}, {1.0, 14.0}, {3.15, 0.0}, {5.0, 0.0}};
+  ASSERT_EQ(map.submaps[1].points.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_LT((map.submaps[1].points[i] - expected[i]).norm(), 1e-9) << i;
+  }
+
+  // A cell keeps the newest scan's point: one post seen by three scans, placed 2 cm apart by
+  // their poses, is kept once, where the newest scan put it.
+  TeachMapBuilder c(TeachMapConfig{});
+  const double xs[3] = {0.0, 0.1, 2.0};
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<Vec3> scan = {{7.0 + 0.02 * k - xs[k], 0.0, 0.0}};
+    OdometryFrame f;
+    f.stamp = Time::fromMillis(250 * k);
+    f.T_world_robot = SE3::fromXyYaw(xs[k], 0.0, 0.0);
+    f.scan_points_robot = scan;
+    c.add(f);
+  }
+  ASSERT_EQ(c.map().submaps.size(), 2u);
+  ASSERT_EQ(c.map().submaps[1].points.size(), 1u);
+  EXPECT_NEAR(c.map().submaps[1].points[0].x(), 5.04, 1e-9);
+}
+
+// Straight along +x past a wall 6 m to the left and posts to the right, 0.25 m per scan; the teach
+// odometry believes every step also moved sideways by `drift` of its length (the simulated
+// Parking Loop odometry drifts 1.5-2 % sideways), and its sliding map is the real VoxelMap (first
+// point per 0.5 m voxel, kept while re-observed within 3 scans).
+struct DriftingTeach {
+  sim::PlanarScene scene;
+  std::vector<SE2> truth, odometry;
+  std::vector<std::vector<Vec2>> scans;
+  explicit DriftingTeach(double drift) {
+    scene.segments.push_back({{-20.0, 6.0}, {80.0, 6.0}});
+    for (int k = 0; k < 25; ++k) scene.circles.push_back({{-10.0 + 4.0 * k, -5.0 - (k % 3)}, 0.3});
+    for (int k = 0; k < 6; ++k) scene.addBox({5.0 + 10.0 * k, 10.0}, 4.5, 1.8, 0.3 * k);
+    Rng rng = makeRng(3, "test/mapping/drifting_teach");
+    sim::PlanarScanConfig sc;
+    sc.range_sigma_m = 0.0;  // the scans are exact: only the odometry errs
+    for (int k = 0; k < 160; ++k) {
+      truth.emplace_back(0.25 * k, 0.0, 0.0);
+      odometry.emplace_back(0.25 * k, -drift * 0.25 * k, 0.0);
+      scans.push_back(scene.scan(truth.back(), sc, rng));
+    }
+  }
+  /// Distance of a world point from the nearest scene surface (m).
+  double surfaceDistance(const Vec2& p) const {
+    double best = 1e9;
+    for (const auto& s : scene.segments) {
+      const Vec2 ab = s.b - s.a;
+      const double t = std::clamp((p - s.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (s.a + t * ab - p).norm());
+    }
+    for (const auto& c : scene.circles) best = std::min(best, std::abs((p - c.centre).norm() - c.radius_m));
+    return best;
+  }
+  TeachMap teach(const TeachMapConfig& cfg) const {
+    TeachMapBuilder b(cfg);
+    odometry::VoxelMap sliding(0.5, 3);
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+      const std::vector<Vec3> scan = sim::toVec3(scans[k]);
+      std::vector<Vec3> world;
+      for (const Vec3& p : scan) world.push_back(odometry[k].toSE3() * p);
+      sliding.insert(world, static_cast<std::int64_t>(k));
+      sliding.prune(static_cast<std::int64_t>(k));
+      const std::vector<Vec3> map_points = sliding.points();
+      OdometryFrame f;
+      f.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
+      f.T_world_robot = odometry[k].toSE3();
+      f.scan_points_robot = scan;
+      f.map_points_world = map_points;
+      b.add(f);
+    }
+    return b.release();
+  }
+  /// RMS distance of the submaps' points from the true surfaces, each submap placed at the true
+  /// pose of its vertex: how wrong a repeat that matches it perfectly would be.
+  double submapRmsError(const TeachMap& map) const {
+    double se = 0.0;
+    std::size_t n = 0;
+    for (const Submap& s : map.submaps) {
+      const auto scan = static_cast<std::size_t>(map.graph.vertex(s.vertex_id).stamp.ns / 250'000'000);
+      for (const Vec2& p : s.points) {
+        se += std::pow(surfaceDistance(truth[scan] * p), 2);
+        ++n;
+      }
+    }
+    return std::sqrt(se / static_cast<double>(n));
+  }
+};
+
+TEST(TeachMapBuilder, SubmapsStayTrueToTheirVertexWhileTheOdometryDrifts) {
+  // A submap is matched against scans taken at (or near) its vertex, so its points must sit where
+  // the vertex saw them. Copying the sliding map fails that: the voxels along the wall keep the
+  // point the odometry placed when it first saw them, up to the whole drive earlier, with that
+  // stretch's drift. The last three scans are placed with nearly the vertex's own pose.
+  const DriftingTeach d(0.02);
+  const double recent = d.submapRmsError(d.teach(TeachMapConfig{}));
+  TeachMapConfig old_cfg;
+  old_cfg.submap_source = TeachMapConfig::SubmapSource::kSlidingMap;
+  const double sliding = d.submapRmsError(d.teach(old_cfg));
+  std::printf("submap points vs the true surfaces (2%% sideways odometry drift): recent scans %.4f m "
+              "RMS, sliding-map copy %.4f m RMS\n", recent, sliding);
+  // Three scans span 0.5 m of travel: 1 cm of drift at most, plus the 1 cm storage grid.
+  EXPECT_LT(recent, 0.012);
+  EXPECT_GT(sliding, 3.0 * recent);
+  // Without drift both are exact up to the storage grid.
+  const DriftingTeach exact(0.0);
+  EXPECT_LT(exact.submapRmsError(exact.teach(TeachMapConfig{})), 0.006);
+  EXPECT_LT(exact.submapRmsError(exact.teach(old_cfg)), 0.006);
 }
 
 TEST(TeachMapBuilder, RotationAloneMakesVerticesAndCovariancesCompound) {
@@ -125,6 +264,14 @@ TEST(TeachMapBuilder, ConfigValidationNamesTheKey) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "submap_translation_m: must be >= vertex_translation_m");
+  }
+  TeachMapConfig d;
+  d.submap_scans = 0;
+  try {
+    d.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "submap_scans: must be >= 1");
   }
 }
 
