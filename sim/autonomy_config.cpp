@@ -50,6 +50,18 @@ void readTeachMap(const YamlReader& r, mapping::TeachMapConfig& c) {
   RTR_READ(r, c, submap_translation_m);
   RTR_READ(r, c, submap_rotation_deg);
   RTR_READ(r, c, submap_max_range_m);
+  std::string source;
+  if (r.read("submap_source", source)) {
+    if (source == "recent_scans") {
+      c.submap_source = mapping::TeachMapConfig::SubmapSource::kRecentScans;
+    } else if (source == "sliding_map") {
+      c.submap_source = mapping::TeachMapConfig::SubmapSource::kSlidingMap;
+    } else {
+      r.fail("submap_source", "expected recent_scans or sliding_map, got \"" + source + "\"");
+    }
+  }
+  RTR_READ(r, c, submap_scans);
+  RTR_READ(r, c, submap_voxel_m);
   r.validate(c);
 }
 
@@ -60,6 +72,8 @@ void readLocalization(const YamlReader& r, localization::LocalizerConfig& c) {
   RTR_READ(r, c, prior_translation_sigma_m);
   RTR_READ(r, c, prior_rotation_sigma_rad);
   RTR_READ(r, c, scan_voxel_m);
+  RTR_READ(r, c, scan_min_range_m);
+  RTR_READ(r, c, nearest_submap);
   if (auto s = r.optionalChild("search")) {
     RTR_READ(*s, c.search, window_back);
     RTR_READ(*s, c.search, window_ahead);
@@ -70,6 +84,11 @@ void readLocalization(const YamlReader& r, localization::LocalizerConfig& c) {
     RTR_READ(*icp, c.icp, initial_max_pair_m);
     RTR_READ(*icp, c.icp, final_max_pair_m);
     RTR_READ(*icp, c.icp, cauchy_k);
+    RTR_READ(*icp, c.icp, point_sigma_m);
+    RTR_READ(*icp, c.icp, surface_radius_m);
+    RTR_READ(*icp, c.icp, surface_min_points);
+    RTR_READ(*icp, c.icp, surface_max_ratio);
+    RTR_READ(*icp, c.icp, surface_tangent_sigma_m);
   }
   r.validate(c);
 }

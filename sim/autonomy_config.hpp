@@ -10,11 +10,15 @@
 //     odometry:     {use_gyro, gyro_variance_rad2, gyro_rate_variance, map_voxel_m,
 //                    map_lifetime_scans, scan_voxel_m, icp: {max_iterations, initial_pairing_m,
 //                    final_pairing_m, cauchy_k, point_sigma_m}}
-//     teach_map:    (vertex and submap spacing, see mapping::TeachMapConfig)
+//     teach_map:    (vertex and submap spacing, see mapping::TeachMapConfig; submap_source:
+//                    recent_scans|sliding_map, submap_scans, submap_voxel_m)
 //     localization: {min_matched_points, min_matched_ratio, max_consecutive_poor,
 //                    prior_translation_sigma_m, prior_rotation_sigma_rad, scan_voxel_m,
+//                    scan_min_range_m, nearest_submap,
 //                    search: {window_back, window_ahead, rotation_weight_m},
-//                    icp: {max_iterations, initial_max_pair_m, final_max_pair_m, cauchy_k}}
+//                    icp: {max_iterations, initial_max_pair_m, final_max_pair_m, cauchy_k,
+//                    point_sigma_m, surface_radius_m, surface_min_points, surface_max_ratio,
+//                    surface_tangent_sigma_m}}
 //     mpc:          {weights: {position, heading, v, w, dv, dw}, model: {horizon, dt_s, lag_alpha,
 //                    v_max_mps, w_max_radps, corridor_m}, speed: {target_mps, min_mps, end_ramp_m,
 //                    yaw_rate_budget_radps}, feedforward, warm_start, max_iterations}

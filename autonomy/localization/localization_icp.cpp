@@ -3,6 +3,7 @@
 #include "autonomy/common/robust_loss.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,35 @@ void IcpConfig::validate() const {
   checkConfig(cauchy_k > 0.0, "cauchy_k", "must be > 0");
   checkConfig(converged_translation_m > 0.0, "converged_translation_m", "must be > 0");
   checkConfig(converged_rotation_rad > 0.0, "converged_rotation_rad", "must be > 0");
+  checkConfig(surface_radius_m >= 0.0, "surface_radius_m", "must be >= 0 (0 disables the surface model)");
+  checkConfig(surface_min_points >= 2, "surface_min_points", "must be >= 2 (a line needs two points)");
+  checkConfig(surface_max_ratio > 0.0 && surface_max_ratio < 1.0, "surface_max_ratio", "must be in (0, 1)");
+  checkConfig(surface_tangent_sigma_m >= point_sigma_m, "surface_tangent_sigma_m", "must be >= point_sigma_m");
+}
+
+IcpTarget::IcpTarget(std::vector<Vec2> points, const IcpConfig& c) : tree_(std::move(points)) {
+  const double inv_var = 1.0 / (c.point_sigma_m * c.point_sigma_m);
+  const Mat2 isotropic = Mat2::Identity() * inv_var;
+  information_.assign(tree_.size(), isotropic);
+  if (c.surface_radius_m <= 0.0) return;
+  const double inv_var_t = 1.0 / (c.surface_tangent_sigma_m * c.surface_tangent_sigma_m);
+  for (std::size_t i = 0; i < tree_.size(); ++i) {
+    const auto nb = tree_.radius(tree_.point(static_cast<int>(i)), c.surface_radius_m);
+    if (static_cast<int>(nb.size()) < c.surface_min_points) continue;
+    Vec2 mean = Vec2::Zero();
+    for (const auto& n : nb) mean += tree_.point(n.index);
+    mean /= static_cast<double>(nb.size());
+    Mat2 cov = Mat2::Zero();
+    for (const auto& n : nb) {
+      const Vec2 d = tree_.point(n.index) - mean;
+      cov += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat2> eig(cov);  // ascending eigenvalues
+    if (!(eig.eigenvalues()(0) < c.surface_max_ratio * eig.eigenvalues()(1))) continue;
+    const Vec2 normal = eig.eigenvectors().col(0), tangent = eig.eigenvectors().col(1);
+    information_[i] = inv_var * normal * normal.transpose() + inv_var_t * tangent * tangent.transpose();
+    ++linear_points_;
+  }
 }
 
 // d(T exp(xi) q)/dxi = C [I, perp(q)] at xi = 0; e = m - T q flips the sign.
@@ -48,21 +78,21 @@ struct Normal {
 };
 
 // Linearises J at T (right perturbation) with pairs found within max_pair_m.
-Normal linearise(const KdTree<2>& submap, std::span<const Vec2> scan, const SE2& T, const SE2& T_prior,
+Normal linearise(const IcpTarget& submap, std::span<const Vec2> scan, const SE2& T, const SE2& T_prior,
                  const Mat3& Q_inv, const IcpConfig& c, double max_pair_m) {
   Normal n;
-  const double inv_var = 1.0 / (c.point_sigma_m * c.point_sigma_m);
   const CauchyLoss loss(c.cauchy_k);
   for (const Vec2& q : scan) {
     const Vec2 p = T * q;
-    const auto nn = submap.nearest(p, max_pair_m);
+    const auto nn = submap.tree().nearest(p, max_pair_m);
     if (!nn) continue;
-    const Vec2 e = submap.point(nn->index) - p;
-    const double s = e.squaredNorm() * inv_var;
+    const Vec2 e = submap.tree().point(nn->index) - p;
+    const Mat2& W = submap.information(nn->index);
+    const double s = e.dot(W * e);
     const double w = loss.weight(s);
     const Eigen::Matrix<double, 2, 3> J = pointResidualJacobian(T, q);
-    n.H.noalias() += (w * inv_var) * J.transpose() * J;
-    n.b.noalias() += (w * inv_var) * J.transpose() * e;
+    n.H.noalias() += w * J.transpose() * W * J;
+    n.b.noalias() += w * J.transpose() * (W * e);
     n.cost += loss.cost(s);
     ++n.matched;
   }
@@ -78,7 +108,7 @@ Normal linearise(const KdTree<2>& submap, std::span<const Vec2> scan, const SE2&
 
 }  // namespace
 
-IcpResult registerScan(const KdTree<2>& submap, std::span<const Vec2> scan, const SE2& T_prior,
+IcpResult registerScan(const IcpTarget& submap, std::span<const Vec2> scan, const SE2& T_prior,
                        const Mat3& Q_prior, const IcpConfig& c, int min_matches) {
   IcpResult r;
   r.T_submap_robot = T_prior;

@@ -3,9 +3,14 @@
 // robot frame) against one submap (points in its vertex frame), with a pose prior from odometry:
 //   J(T) = 1/2 e_pose^T Q^-1 e_pose + sum_j rho(e_j^T R^-1 e_j),
 //   e_pose = Log(T_prior^-1 T) (SE(2) tangent [x, y, theta], robot frame),
-//   e_j = m_j - T q_j (q_j a scan point, m_j its nearest submap point), R = sigma^2 I,
+//   e_j = m_j - T q_j (q_j a scan point, m_j its nearest submap point),
 //   rho(s) = k^2/2 log(1 + s / k^2) (Cauchy), solved by Gauss-Newton with iteratively
 //   reweighted normal equations (weight 1 / (1 + s / k^2)).
+// R_j is the residual covariance at the submap point m_j (IcpTarget): where the submap's points
+// around m_j lie on a line (a wall, a fence, a parked car's side), R_j = sigma^2 n n^T +
+// sigma_t^2 t t^T with the line's normal n and tangent t, so that the offset along the surface
+// between a scan point and the one point its 0.5 m voxel kept is not mistaken for a pose error;
+// elsewhere R_j = sigma^2 I (point to point).
 // T = T_submap_robot is perturbed on the right, T exp(xi), so Q and the returned covariance are in
 // the robot frame, the frame odometry increments are expressed in. Nearest neighbours come from
 // rtr::KdTree with a pairing distance that shrinks geometrically to its final value.
@@ -26,12 +31,43 @@ struct IcpConfig {
   double pair_shrink = 0.7;
   /// Point noise sigma (m): half the 0.5 m voxel of the sliding map that the submaps copy.
   double point_sigma_m = 0.25;
+  /// Surface model of the submap (IcpTarget). Neighbours within surface_radius_m of a submap
+  /// point (1 m: the two 0.5 m voxels on either side along a surface) make a line when at least
+  /// surface_min_points of them have a principal-axis variance ratio (minor / major) below
+  /// surface_max_ratio (0.1: a line of 0.5 m samples 1 m either way has a major variance of about
+  /// 0.3 m^2, so 0.1 admits 0.17 m of scatter across it; a round bush or a pole has a ratio near 1).
+  /// Along such a line the residual's sigma is surface_tangent_sigma_m: the scan point and the
+  /// voxel's representative sample the same surface up to a voxel apart (uniform over 1 m, sigma
+  /// 0.3 m) and carry no information about the pose along it beyond that. 0 disables the model
+  /// (point to point everywhere).
+  double surface_radius_m = 1.0;
+  int surface_min_points = 3;
+  double surface_max_ratio = 0.1;
+  double surface_tangent_sigma_m = 1.0;
   /// Cauchy scale on the whitened residual (RT&R uses about 0.8).
   double cauchy_k = 0.8;
   /// Converged when the step is below these (m, rad) at the final pairing distance.
   double converged_translation_m = 1e-3;
   double converged_rotation_rad = 1e-4;
   void validate() const;
+};
+
+/// A submap prepared for registration: its points, their kd-tree and the residual information
+/// R_j^-1 at each point (the surface model above). Built once per submap.
+class IcpTarget {
+ public:
+  IcpTarget(std::vector<Vec2> points, const IcpConfig& config);
+  const KdTree<2>& tree() const { return tree_; }
+  std::size_t size() const { return tree_.size(); }
+  /// R_j^-1 of a residual paired with point i (m^-2).
+  const Mat2& information(int i) const { return information_[static_cast<std::size_t>(i)]; }
+  /// Points modelled as lying on a line.
+  int linearPoints() const { return linear_points_; }
+
+ private:
+  KdTree<2> tree_;
+  std::vector<Mat2> information_;
+  int linear_points_ = 0;
 };
 
 struct IcpResult {
@@ -57,7 +93,7 @@ Mat3 priorResidualJacobian(const SE2& T_prior, const SE2& T);
 
 /// `Q_prior` is the covariance of the prior (robot frame, [x, y, theta]); `min_matches` pairs are
 /// needed to take a Gauss-Newton step.
-IcpResult registerScan(const KdTree<2>& submap, std::span<const Vec2> scan_robot, const SE2& T_prior,
+IcpResult registerScan(const IcpTarget& submap, std::span<const Vec2> scan_robot, const SE2& T_prior,
                        const Mat3& Q_prior, const IcpConfig& config, int min_matches = 10);
 
 }  // namespace rtr::localization

@@ -1,7 +1,9 @@
 #include "autonomy/localization/localizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <unordered_set>
 
 #include "autonomy/common/config_error.hpp"
@@ -51,19 +53,20 @@ void Localizer::reset(mapping::VertexId vertex, const SE3& T_vertex_robot, const
   consecutive_poor_ = 0;
 }
 
-const KdTree<2>& Localizer::submapTree(mapping::SubmapId id) {
-  auto it = trees_.find(id);
-  if (it != trees_.end()) return *it->second;
-  if (trees_.size() >= kCachedTrees) {
+const IcpTarget& Localizer::submapTarget(mapping::SubmapId id) {
+  auto it = targets_.find(id);
+  if (it != targets_.end()) return *it->second;
+  if (targets_.size() >= kCachedTrees) {
     // Evict the submap farthest (in id, i.e. along the teach) from the one requested.
-    auto far = trees_.begin();
-    for (auto jt = trees_.begin(); jt != trees_.end(); ++jt) {
+    auto far = targets_.begin();
+    for (auto jt = targets_.begin(); jt != targets_.end(); ++jt) {
       if (std::llabs(jt->first - id) > std::llabs(far->first - id)) far = jt;
     }
-    trees_.erase(far);
+    targets_.erase(far);
   }
   const auto& pts = map_.submap(id).points;
-  return *trees_.emplace(id, std::make_unique<KdTree<2>>(std::vector<Vec2>(pts.begin(), pts.end()))).first->second;
+  auto target = std::make_unique<IcpTarget>(std::vector<Vec2>(pts.begin(), pts.end()), config_.icp);
+  return *targets_.emplace(id, std::move(target)).first->second;
 }
 
 std::vector<Vec2> thinScan(std::span<const Vec3> points_robot, const LocalizerConfig& config) {
@@ -105,6 +108,24 @@ Mat3 Localizer::incrementCovariance(const SE3& T_increment, const std::optional<
   return Q;
 }
 
+mapping::SubmapId Localizer::nearestSubmap(const VertexMatch& match) const {
+  const mapping::PoseGraph& g = map_.graph;
+  const SE3 T_world_robot = g.vertex(match.vertex).T_world_vertex * match.T_vertex_robot;
+  const auto n = static_cast<mapping::VertexId>(g.numVertices());
+  const auto first = std::max<mapping::VertexId>(0, match.vertex - config_.search.window_back);
+  const auto last = std::min<mapping::VertexId>(n - 1, match.vertex + config_.search.window_ahead);
+  mapping::SubmapId best = g.vertex(match.vertex).submap_id;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (mapping::VertexId k = first; k <= last; ++k) {
+    const mapping::Vertex& o = g.vertex(k);
+    if (map_.submap(o.submap_id).vertex_id != k) continue;  // k does not own a submap
+    const double score =
+        vertexDistance(o.T_world_vertex.inverse() * T_world_robot, config_.search.rotation_weight_m);
+    if (score < best_score) best_score = score, best = o.submap_id;
+  }
+  return best;
+}
+
 LocalizationResult Localizer::localize(const LocalizationInput& in) {
   LocalizationResult r;
   r.stamp = in.stamp;
@@ -126,10 +147,13 @@ LocalizationResult Localizer::localize(const LocalizationInput& in) {
 
   const VertexMatch match = findClosestVertex(map_.graph, last_vertex_, T_last_prior, config_.search);
   const mapping::Vertex& v = map_.graph.vertex(match.vertex);
-  // Submap frame s = vertex_<submap.vertex_id>; T_s_robot = T_vertex_submap^-1 T_vertex_robot.
-  const SE3 T_s_prior = v.T_vertex_submap.inverse() * match.T_vertex_robot;
+  const mapping::SubmapId sid = config_.nearest_submap ? nearestSubmap(match) : v.submap_id;
+  // Submap frame s = vertex_<submap's vertex>; T_s_robot = T_vertex_submap^-1 T_vertex_robot.
+  const SE3 T_vertex_submap =
+      v.T_world_vertex.inverse() * map_.graph.vertex(map_.submap(sid).vertex_id).T_world_vertex;
+  const SE3 T_s_prior = T_vertex_submap.inverse() * match.T_vertex_robot;
   const std::vector<Vec2> scan = thinScan(in.points_robot, config_);
-  r.icp = registerScan(submapTree(v.submap_id), scan, SE2::fromSE3(T_s_prior), Q, config_.icp,
+  r.icp = registerScan(submapTarget(sid), scan, SE2::fromSE3(T_s_prior), Q, config_.icp,
                        config_.min_matched_points);
 
   const bool good = r.icp.status != IcpResult::Status::kTooFewMatches && r.icp.matched >= config_.min_matched_points &&
@@ -148,8 +172,9 @@ LocalizationResult Localizer::localize(const LocalizationInput& in) {
   }
   r.covariance = last_covariance_;
   r.vertex = match.vertex;
+  r.submap = sid;
   r.vertex_score = match.score;
-  r.T_vertex_robot = v.T_vertex_submap * T_s_robot;
+  r.T_vertex_robot = T_vertex_submap * T_s_robot;
   r.T_world_robot = v.T_world_vertex * r.T_vertex_robot;
   last_vertex_ = match.vertex;
   T_last_robot_ = r.T_vertex_robot;

@@ -5,9 +5,10 @@
 // Per scan: the pose prior is the last localized pose chained with the odometry increment since
 // then (T_vertex_robot_prior = T_vertex_robot_last * T_odom_last^-1 * T_odom_now); the closest
 // teach vertex is searched around the last one (|rho| + 7 |phi|); the scan is registered against
-// that vertex's submap (localization_icp.hpp); the result is expressed relative to the chosen
-// vertex and in the teach frame, and its lateral error from the teach path is what the stack
-// believes (the "T&R-estimated" error of the field paper).
+// the submap nearest the robot (by default, see nearest_submap; REFERENCE.md §1.4 uses the closest
+// vertex's submap) with the surface-aware ICP of localization_icp.hpp; the result is expressed
+// relative to the chosen vertex and in the teach frame, and its lateral error from the teach path
+// is what the stack believes (the "T&R-estimated" error of the field paper).
 //
 // Status: kLocalized (ICP ended, converged or at its iteration limit, with enough of the scan
 // matched at the final pairing distance), kPoorMatch (it did not: the
@@ -49,6 +50,14 @@ struct LocalizerConfig {
   double scan_voxel_m = 0.25;
   /// Points closer than this to the robot are dropped (m): near-range leakage, the robot itself.
   double scan_min_range_m = 1.0;
+  /// Register against the submap whose vertex is closest to the robot (|rho| + w |phi|, among
+  /// the submap vertices of the search window) rather than the submap of the closest vertex,
+  /// which may lie up to 1.5 m behind. The robot's pose relative to the closest vertex then goes
+  /// through the teach odometry between the two vertices, and simulated teach odometry drifts
+  /// 1.5-2 % sideways (2-3 cm over a submap's 1.5 m; the localization error grew along every
+  /// submap and reset at the next one). With the nearest submap that stretch is at most 0.75 m,
+  /// half of it ahead of the submap vertex and half behind, so the error is halved and centred.
+  bool nearest_submap = true;
   void validate() const;
 };
 
@@ -64,6 +73,7 @@ struct LocalizationResult {
   Status status = Status::kLost;
   Time stamp;
   mapping::VertexId vertex = -1;  ///< Closest teach vertex.
+  mapping::SubmapId submap = -1;  ///< The submap the scan was registered against.
   SE3 T_vertex_robot;             ///< Robot relative to that vertex.
   SE3 T_world_robot;              ///< Robot in the teach frame.
   Mat3 covariance = Mat3::Identity();  ///< Planar [x, y, theta], robot frame.
@@ -95,13 +105,14 @@ class Localizer {
   const mapping::TeachPath& path() const { return path_; }
 
  private:
-  const KdTree<2>& submapTree(mapping::SubmapId id);
+  const IcpTarget& submapTarget(mapping::SubmapId id);
+  mapping::SubmapId nearestSubmap(const VertexMatch& match) const;
   Mat3 incrementCovariance(const SE3& T_increment, const std::optional<Mat6>& given) const;
 
   const mapping::TeachMap& map_;
   LocalizerConfig config_;
   mapping::TeachPath path_;
-  std::map<mapping::SubmapId, std::unique_ptr<KdTree<2>>> trees_;  // a few recent submaps
+  std::map<mapping::SubmapId, std::unique_ptr<IcpTarget>> targets_;  // a few recent submaps
   mapping::VertexId last_vertex_ = 0;
   SE3 T_last_robot_;
   Mat3 last_covariance_;

@@ -14,17 +14,17 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Fixture {
   sim::PlanarScene scene = sim::makeParkingLotScene(60.0, 40.0, 2);
   SE2 T_world_submap{30.0, 0.0, std::numbers::pi / 2};
-  std::unique_ptr<KdTree<2>> tree;
+  std::unique_ptr<IcpTarget> tree;
   /// A submap as the teach makes it: `scans` scans 0.5 m apart around the vertex, one point per
   /// `voxel_m` voxel (the sliding map: 3 scans, 0.5 m), in the vertex frame.
-  explicit Fixture(double voxel_m = 0.5, int scans = 3) {
+  explicit Fixture(double voxel_m = 0.5, int scans = 3, const IcpConfig& config = {}) {
     Rng rng = makeRng(2, "test/icp/submap");
     std::vector<Vec2> pts;
     for (int k = 0; k < scans; ++k) {
       const SE2 T_submap_scan(0.25 * (k % 2), 0.5 * (k - scans / 2), 0.02 * k);
       for (const Vec2& p : scene.scan(T_world_submap * T_submap_scan, {}, rng)) pts.push_back(T_submap_scan * p);
     }
-    tree = std::make_unique<KdTree<2>>(sim::voxelFilter(pts, voxel_m));
+    tree = std::make_unique<IcpTarget>(sim::voxelFilter(pts, voxel_m), config);
   }
 };
 
@@ -66,7 +66,7 @@ TEST(LocalizationIcp, RecoversExactOffsetsWhenTheScanIsTheSubmapItself) {
   // sampling or noise difference between scan and submap), so the answer is exact.
   const Fixture& f = fixture();
   std::vector<Vec2> submap_points;
-  for (std::size_t i = 0; i < f.tree->size(); ++i) submap_points.push_back(f.tree->point(static_cast<int>(i)));
+  for (std::size_t i = 0; i < f.tree->size(); ++i) submap_points.push_back(f.tree->tree().point(static_cast<int>(i)));
   Rng rng = makeRng(9, "test/icp/exact");
   IcpConfig config;
   config.final_max_pair_m = 0.3;
@@ -96,6 +96,48 @@ TEST(LocalizationIcp, RecoversKnownOffsetsFromPerturbedStartsOnATeachSubmap) {
   EXPECT_LT(e.worst_t, 0.05);
   EXPECT_LT(e.rms_t, 0.03);
   EXPECT_LT(e.worst_r, 0.5 * kDeg);
+}
+
+TEST(LocalizationIcp, SurfaceModelRemovesTheVoxelSamplingError) {
+  // Point to point, a scan point pairs with its voxel's one representative up to a voxel away
+  // along the surface, and those offsets pull the pose; the surface model ignores them.
+  IcpConfig p2p;
+  p2p.surface_radius_m = 0.0;
+  const Fixture point_to_point(0.5, 3, p2p);
+  const Errors before = recoverOffsets(point_to_point, 7, p2p);
+  const Errors after = recoverOffsets(fixture(), 7);
+  std::printf("ICP rms error on a 0.5 m submap: point to point %.4f m, surface model %.4f m\n", before.rms_t,
+              after.rms_t);
+  EXPECT_LT(after.rms_t, 0.5 * before.rms_t);
+}
+
+TEST(LocalizationIcp, TargetModelsLinesAndKeepsBlobsIsotropic) {
+  // A wall along y = 2 x sampled every 0.5 m, and a round cluster of 8 points far from it.
+  std::vector<Vec2> pts;
+  const Vec2 dir = Vec2(1.0, 2.0).normalized();
+  for (int k = 0; k < 20; ++k) pts.push_back(0.5 * k * dir);
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * std::numbers::pi / 4;
+    pts.push_back(Vec2(30.0, 30.0) + 0.3 * Vec2(std::cos(a), std::sin(a)));
+  }
+  const IcpConfig c;
+  const IcpTarget t(pts, c);
+  EXPECT_EQ(t.linearPoints(), 20);
+  const Vec2 normal(-dir.y(), dir.x());
+  const double s2 = c.point_sigma_m * c.point_sigma_m, t2 = c.surface_tangent_sigma_m * c.surface_tangent_sigma_m;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Vec2 p = t.tree().point(static_cast<int>(i));
+    const Mat2& W = t.information(static_cast<int>(i));
+    if (p.x() < 20.0) {
+      EXPECT_NEAR(normal.dot(W * normal), 1.0 / s2, 1e-6) << i;
+      EXPECT_NEAR(dir.dot(W * dir), 1.0 / t2, 1e-6) << i;
+    } else {
+      EXPECT_LT((W - Mat2::Identity() / s2).norm(), 1e-12) << i;
+    }
+  }
+  IcpConfig off;
+  off.surface_radius_m = 0.0;
+  EXPECT_EQ(IcpTarget(pts, off).linearPoints(), 0);
 }
 
 TEST(LocalizationIcp, PriorWeighsAgainstTheScan) {
@@ -153,6 +195,14 @@ TEST(LocalizationIcp, ConfigValidationNamesTheKey) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "initial_max_pair_m: must be >= final_max_pair_m");
+  }
+  IcpConfig d;
+  d.surface_tangent_sigma_m = 0.1;
+  try {
+    d.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "surface_tangent_sigma_m: must be >= point_sigma_m");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "autonomy/localization/localizer.hpp"
+#include "autonomy/odometry/voxel_map.hpp"
 #include "sim/planar_teach.hpp"
 
 namespace rtr::localization {
@@ -111,6 +112,88 @@ TEST(Localizer, IsDeterministic) {
     EXPECT_EQ(a.results[k].vertex, b.results[k].vertex);
     EXPECT_EQ(a.results[k].lateral_error_m, b.results[k].lateral_error_m);
     EXPECT_EQ(a.results[k].T_vertex_robot.matrix(), b.results[k].T_vertex_robot.matrix());
+  }
+}
+
+// The teach of the closed loop, in the plane: the odometry drifts sideways by 2 % of the distance
+// (what the simulated Parking Loop teach odometry does, 1.5-2 %) plus a little noise, and hands
+// over the real sliding map (odometry::VoxelMap: first point per voxel, kept while re-observed).
+mapping::TeachMap driftingTeach(const Scenario& s, const mapping::TeachMapConfig& config) {
+  const sim::PlanarDrive& d = s.teach_drive;
+  Rng rng = makeRng(5, "test/localizer/drifting_teach");
+  mapping::TeachMapBuilder b(config);
+  odometry::VoxelMap sliding(0.5, 3);
+  SE2 T_odom = d.truth[0];
+  for (std::size_t k = 0; k < d.scans.size(); ++k) {
+    if (k > 0) {
+      const SE2 inc = d.truth[k - 1].inverse() * d.truth[k];
+      const double len = inc.translation().norm();
+      T_odom = T_odom * inc * SE2(rng.normal(0.0, 0.002), -0.02 * len + rng.normal(0.0, 0.002), 0.0);
+    }
+    const std::vector<Vec3> scan = sim::toVec3(d.scans[k]);
+    std::vector<Vec3> world;
+    for (const Vec3& p : scan) world.push_back(T_odom.toSE3() * p);
+    sliding.insert(world, static_cast<std::int64_t>(k));
+    sliding.prune(static_cast<std::int64_t>(k));
+    const std::vector<Vec3> map_points = sliding.points();
+    mapping::OdometryFrame f;
+    f.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
+    f.T_world_robot = T_odom.toSE3();
+    f.scan_points_robot = scan;
+    f.map_points_world = map_points;
+    b.add(f);
+  }
+  return b.release();
+}
+
+// RMSE of the lateral error the localizer believes against the true one, over a repeat `offset_m`
+// to the left of the teach (its own odometry noise only).
+double beliefRmse(const Scenario& s, const mapping::TeachMap& map, const LocalizerConfig& config,
+                  double offset_m) {
+  const auto truth = sim::loopPoses(60.0, 40.0, 8.0, 0.25, offset_m);
+  const sim::PlanarDrive d = sim::drive(s.scene, truth, 47, 0.005, 0.02 * kDeg);
+  std::vector<Vec2> teach_line;
+  for (const SE2& T : s.teach_drive.truth) teach_line.push_back(T.translation());
+  const mapping::TeachPath true_path(teach_line);
+  Localizer loc(map, config);
+  double se = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k + 4 < d.scans.size(); ++k) {
+    const std::vector<Vec3> pts = sim::toVec3(d.scans[k]);
+    LocalizationInput in;
+    in.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
+    in.T_odom_robot = d.odometry[k].toSE3();
+    in.points_robot = pts;
+    const LocalizationResult r = loc.localize(in);
+    if (k < 8 || r.status != LocalizationResult::Status::kLocalized) continue;
+    se += std::pow(r.lateral_error_m - true_path.project(truth[k].translation()).lateral_m, 2);
+    ++n;
+  }
+  EXPECT_GT(n, 600);
+  return std::sqrt(se / n);
+}
+
+TEST(Localizer, DriftingTeachOdometryDoesNotBiasTheLateralError) {
+  // The closed loop drove 5-10 cm to one side of the taught path because the localization was
+  // biased by the teach odometry's sideways drift, through two paths: submaps copied from the
+  // sliding map hold surfaces where the odometry placed them when it first saw them (up to tens
+  // of metres of drift earlier), and the pose relative to the closest vertex went through up to
+  // 1.5 m of teach odometry from the submap's vertex.
+  const Scenario& s = scenario();
+  mapping::TeachMapConfig old_map;
+  old_map.submap_source = mapping::TeachMapConfig::SubmapSource::kSlidingMap;
+  LocalizerConfig old_loc;
+  old_loc.nearest_submap = false;
+  old_loc.icp.surface_radius_m = 0.0;
+  const mapping::TeachMap fixed = driftingTeach(s, {});
+  const mapping::TeachMap before = driftingTeach(s, old_map);
+  for (const double offset : {0.0, 0.35}) {
+    const double now = beliefRmse(s, fixed, {}, offset);
+    const double then = beliefRmse(s, before, old_loc, offset);
+    std::printf("teach odometry drifting 2%% sideways, repeat %.2f m off: believed-minus-true lateral "
+                "RMSE %.4f m (before: %.4f m)\n", offset, now, then);
+    EXPECT_LT(now, 0.02);
+    EXPECT_GT(then, 1.5 * now);
   }
 }
 
