@@ -1,0 +1,40 @@
+# Localization against the teach map with the pilot driving 0.2, 0.35 and 0.5 m to the left and
+# to the right of the taught line (issue: map and localization). Grassy Loop (175 m): tall grass, potholes, one fence.
+# The stack only localizes (driver: pilot); `rtr localization score RUN_DIR` gives the
+# localization's lateral error (believed minus true) per repeat. Target on the Parking Loop: RMSE
+# at most 5 cm.
+name: grassy_offset
+world: ../worlds/grassy_loop.yaml
+seed: 3
+vehicle:
+  model: warthog
+phases:
+  - kind: teach
+    pilot: {speed_mps: 1.0, wander_m: 0.04}
+  - kind: repeat
+    label: 0.20 m left
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: 0.2}
+  - kind: repeat
+    label: 0.20 m right
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: -0.2}
+  - kind: repeat
+    label: 0.35 m left
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: 0.35}
+  - kind: repeat
+    label: 0.35 m right
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: -0.35}
+  - kind: repeat
+    label: 0.50 m left
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: 0.5}
+  - kind: repeat
+    label: 0.50 m right
+    driver: pilot
+    pilot: {speed_mps: 1.0, wander_m: 0.04, lateral_offset_m: -0.5}
+recording:
+  radar: false
+  points: false
