@@ -1,11 +1,12 @@
 # Localization against the teach map with the pilot driving 0.2, 0.35 and 0.5 m to the left and
 # to the right of the taught line (issue: map and localization). Parking Loop (368 m): fences, parked vehicles, trees and bushes.
+# Seed 2: with seed 1 the teach pilot stalls at 223 m (the README's known Parking Loop stall).
 # The stack only localizes (driver: pilot); `rtr localization score RUN_DIR` gives the
 # localization's lateral error (believed minus true) per repeat. Target on the Parking Loop: RMSE
 # at most 5 cm.
 name: parking_offset
 world: ../worlds/parking_loop.yaml
-seed: 1
+seed: 2
 vehicle:
   model: warthog
 phases:
