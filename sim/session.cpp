@@ -16,6 +16,7 @@
 #include "sim/pilot.hpp"
 #include "sim/route_path.hpp"
 #include "sim/sensor_suite.hpp"
+#include "sim/yaml_reader.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -166,6 +167,7 @@ class RepeatCommander : public CommandSource {
 
   VelocityCommand closedLoop(Time t) {
     if (driver_ == Driver::kPilot) {
+      nav_.update(t);  // the halted stack keeps localizing while the pilot drives
       VelocityCommand c = pilot_->command(t);
       if (!pilot_->done()) return c;
       if (pilot_->stuck()) {
@@ -310,7 +312,12 @@ std::string optionalNumber(const std::optional<double>& v) {
 /// The scenario as run: the file's keys with the world made absolute and the CLI overrides (seed,
 /// repeat count) applied, so `rtr run RUN_DIR/scenario.yaml` runs the same session again.
 void writeResolvedScenario(const Scenario& sc, const fs::path& file) {
-  YAML::Node root = YAML::LoadFile(sc.file.string());
+  YamlReader reader = YamlReader::loadFile(sc.file);
+  for (const std::string& kv : sc.sets) {
+    const auto eq = kv.find('=');
+    reader.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  YAML::Node root = YAML::Clone(reader.node());
   root["world"] = sc.world_file.string();
   root["seed"] = sc.seed;
   if (root["phases"].size() == sc.phases.size()) {
@@ -385,7 +392,12 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
         if (scored(r.driver)) score.autonomous_distance_m += d;
       }
       if (e && scored(r.driver)) score.gt_errors.push_back(*e);
-      if (e && r.driver == Driver::kNavigator && std::abs(*e) > corridor_m + 0.1) ++score.corridor_breaches;
+      // Leaving the corridor while the Navigator drives; a robot standing where it was put (a
+      // start off the path, before the halt) has not left anything.
+      if (e && r.driver == Driver::kNavigator && std::abs(r.v) > 0.05 &&
+          std::abs(*e) > corridor_m + 0.1) {
+        ++score.corridor_breaches;
+      }
       std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f,%.4f,%.5f,%.4f,%s,%s\n", r.t_s, r.p.x(),
                     r.p.y(), r.p.z(), r.yaw, r.v, optionalNumber(e).c_str(), driverName(r.driver));
       out << line;
@@ -548,7 +560,15 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       ++k;
       const auto phase_start = Clock::now();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
-      TeachRig rig = buildRig(sc, world, seed, T_world_start * phase.start_offset.toSE3());
+      // A world fault (moved objects, obstacles, ice) changes the world after the teach.
+      std::shared_ptr<SimWorld> repeat_world = world;
+      int world_edits = 0;
+      if (phase.faults.changesWorld()) {
+        worlds::WorldDescription changed = world->world;
+        world_edits = applyWorldFaults(phase.faults, changed);
+        repeat_world = buildSimWorld(std::move(changed));
+      }
+      TeachRig rig = buildRig(sc, repeat_world, seed, T_world_start * phase.start_offset.toSE3());
       FaultyGps gps(phase.faults, *rig.gps);
       Simulator sim(phaseSimConfig(sc), partsOf(rig, sc, &gps));
       Navigator nav(navigatorConfig(sc, options.software_version));
@@ -595,7 +615,8 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
                         {"fault_gyro_dropped", fc.gyro_dropped},
                         {"fault_gyro_biased", fc.gyro_biased},
                         {"fault_gps_blocked", gps.blocked()},
-                        {"fault_nan_commands", commands.injected()}};
+                        {"fault_nan_commands", commands.injected()},
+                        {"world_edits", world_edits}};
       if (r.status == RunStatus::kTimeLimit) score.outcome = "time_limit";
       score.index = k;
       score.label = phase.label;

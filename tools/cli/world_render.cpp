@@ -6,12 +6,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "autonomy/common/random.hpp"
 #include "tools/cli/command.hpp"
 
 namespace rtr::cli {
@@ -26,25 +26,8 @@ cv::Vec3b bgr(const std::string& name) {
 
 }  // namespace
 
-std::array<unsigned char, 3> materialColor(const std::string& name) {
-  static const std::map<std::string, std::array<unsigned char, 3>> kColors = {
-      {"asphalt", {92, 92, 98}},        {"gravel", {168, 152, 128}},
-      {"short_grass", {118, 158, 84}},  {"forest_floor", {104, 110, 66}},
-      {"tall_grass", {186, 196, 92}},   {"bark", {96, 62, 36}},
-      {"foliage", {34, 110, 44}},       {"shrub", {66, 128, 60}},
-      {"chain_link_fence", {200, 200, 210}}, {"steel_post", {40, 40, 48}},
-      {"car_metal", {40, 90, 200}},     {"concrete", {196, 184, 170}},
-      {"dome_panels", {230, 230, 240}},
-  };
-  const auto it = kColors.find(name);
-  if (it != kColors.end()) return it->second;
-  const std::uint64_t h = hashName(name);
-  return {static_cast<unsigned char>(64 + (h & 127)), static_cast<unsigned char>(64 + ((h >> 8) & 127)),
-          static_cast<unsigned char>(64 + ((h >> 16) & 127))};
-}
-
-void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
-                 const MapOptions& opt) {
+MapGeoref writeMapPng(const worlds::WorldDescription& world, const std::filesystem::path& path,
+                      const MapOptions& opt) {
   const Eigen::AlignedBox2d& b = world.bounds;
   double scale = opt.px_per_m;
   scale = std::min(scale, opt.max_px / std::max(b.sizes().x(), b.sizes().y()));
@@ -96,24 +79,26 @@ void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::p
       // Vertical faces (walls, fence panels, grass blades) have no area from above: draw the edges.
       cv::polylines(layer, std::vector<cv::Point>(pts, pts + 3), true, cv::Scalar(col[0], col[1], col[2]), 1, cv::LINE_8, 2);
     }
-    const double alpha = mat.vegetation && !mat.collides ? 0.55 : (mat.transmission > 0 ? 0.8 : 1.0);
+    const double alpha = render::materialOpacity(mat);
     cv::addWeighted(layer, alpha, img, 1.0 - alpha, 0.0, img);
   }
 
   // Route coloured by clearance (red < 0.3 m, orange < 1 m, yellow beyond), start as an arrow.
-  const auto& pts = world.route.points;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    const auto& q = pts[(k + 1) % pts.size()];
-    const double cl = k < world.route.clearance_m.size() ? world.route.clearance_m[k] : 10.0;
-    const cv::Scalar col = cl < 0.3 ? cv::Scalar(30, 30, 230) : cl < 1.0 ? cv::Scalar(0, 140, 255) : cv::Scalar(0, 230, 255);
-    cv::line(img, toPx(pts[k].x(), pts[k].y()), toPx(q.x(), q.y()), col, 2, cv::LINE_AA);
+  if (opt.route) {
+    const auto& pts = world.route.points;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const auto& q = pts[(k + 1) % pts.size()];
+      const double cl = k < world.route.clearance_m.size() ? world.route.clearance_m[k] : 10.0;
+      const cv::Scalar col = cl < 0.3 ? cv::Scalar(30, 30, 230) : cl < 1.0 ? cv::Scalar(0, 140, 255) : cv::Scalar(0, 230, 255);
+      cv::line(img, toPx(pts[k].x(), pts[k].y()), toPx(q.x(), q.y()), col, 2, cv::LINE_AA);
+    }
+    const auto s = toPx(world.start_pose.x(), world.start_pose.y());
+    const double th = world.start_pose.theta();
+    const auto tip = toPx(world.start_pose.x() + 8 * std::cos(th), world.start_pose.y() + 8 * std::sin(th));
+    cv::circle(img, s, 6, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
+    cv::circle(img, s, 6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::arrowedLine(img, s, tip, cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.35);
   }
-  const auto s = toPx(world.start_pose.x(), world.start_pose.y());
-  const double th = world.start_pose.theta();
-  const auto tip = toPx(world.start_pose.x() + 8 * std::cos(th), world.start_pose.y() + 8 * std::sin(th));
-  cv::circle(img, s, 6, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
-  cv::circle(img, s, 6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::arrowedLine(img, s, tip, cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.35);
 
   char title[200];
   std::snprintf(title, sizeof title, "%s  route %.0f m  (%.0f x %.0f m, 10 m bar)", world.name.c_str(),
@@ -136,6 +121,19 @@ void writeMapPng(const worlds::WorldDescription& world, const std::filesystem::p
   if (!cv::imwrite(path.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw CommandFailure(path.string() + ": cannot write the picture");
   }
+  return MapGeoref{b.min().x(), b.max().y(), scale, W, H};
+}
+
+void writeMapGeoref(const MapGeoref& g, const std::filesystem::path& json) {
+  nlohmann::ordered_json j;
+  j["x_min_m"] = g.x_min_m;
+  j["y_max_m"] = g.y_max_m;
+  j["px_per_m"] = g.px_per_m;
+  j["width_px"] = g.width_px;
+  j["height_px"] = g.height_px;
+  std::ofstream out(json);
+  out << j.dump(2) << '\n';
+  if (!out) throw CommandFailure(json.string() + ": cannot write the map georeference");
 }
 
 void writeObj(const worlds::WorldDescription& world, const std::filesystem::path& path, int step) {
