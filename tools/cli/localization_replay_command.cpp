@@ -12,42 +12,30 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <numbers>
 #include <optional>
 
 #include "autonomy/navigation/navigator.hpp"
-#include "sensors/radar/boreas_png.hpp"
 #include "sim/autonomy_config.hpp"
 #include "tools/cli/boreas_sequence.hpp"
 #include "tools/cli/command.hpp"
+#include "tools/cli/sequence_playback.hpp"
 
 namespace rtr::cli {
 namespace {
 namespace fs = std::filesystem;
 
-sensors::BoreasFormat formatOf(const BoreasSequence& s) {
-  sensors::BoreasFormat f;
-  f.range_resolution_m = s.range_resolution_m;
-  f.range_offset_m = s.range_offset_m;
-  f.encoder_counts_per_rev = s.encoder_counts_per_rev;
-  return f;
-}
-
-/// Feeds a sequence to the Navigator; `after_scan(scan)` runs after each scan.
-template <typename AfterScan>
-void play(const BoreasSequence& seq, navigation::Navigator& nav, AfterScan after_scan) {
-  const sensors::BoreasFormat format = formatOf(seq);
-  std::size_t next_gyro = 0;
-  for (const auto& [us, file] : seq.scans) {
-    const RadarScan scan = sensors::readBoreasPng(file, format);
-    const Time last = scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
-    for (; next_gyro < seq.gyro.size() && seq.gyro[next_gyro].stamp <= last; ++next_gyro) {
-      nav.onGyro(seq.gyro[next_gyro]);
-    }
-    nav.onRadar(scan);
-    after_scan(scan);
-  }
+/// Feeds a sequence to the Navigator as its drivers would; `after_scan(scan)` runs after each scan.
+void play(const BoreasSequence& seq, navigation::Navigator& nav,
+          const std::function<void(const RadarScan&)>& after_scan) {
+  playSequence(
+      seq, true, [&](const GyroSample& g) { nav.onGyro(g); },
+      [&](const RadarScan& scan, std::int64_t) {
+        nav.onRadar(scan);
+        after_scan(scan);
+      });
 }
 
 SE3 truthRobot(const BoreasSequence& s, std::int64_t us, const char* what) {
