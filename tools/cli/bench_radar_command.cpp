@@ -34,13 +34,18 @@ double processCpuS() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Forwards to a scene and keeps every ray (single-threaded use only).
+// Forwards to a scene and keeps every ray, single or batched (single-threaded use only).
 class RecordingCaster : public sensors::RayCaster {
  public:
   explicit RecordingCaster(const sensors::RayCaster& inner) : inner_(inner) {}
   sensors::RayHit intersect(const sensors::Ray& ray) const override {
     rays_.push_back(ray);
     return inner_.intersect(ray);
+  }
+  void intersectMany(const sensors::Ray* rays, std::size_t n,
+                     sensors::RayHit* hits) const override {
+    rays_.insert(rays_.end(), rays, rays + n);
+    inner_.intersectMany(rays, n, hits);
   }
   std::vector<sensors::Ray>& rays() const { return rays_; }
 
