@@ -75,6 +75,11 @@ struct CommandRow {
   double t_s, v, w;
   Driver driver;
 };
+/// The controller's own view at one solve: where it believed the robot was against the path.
+struct MpcRow {
+  double t_s, lateral_m, remaining_m;
+  std::string status;
+};
 
 /// Records one phase as it happens: truth at 10 Hz, GPS fixes, commands, each with the driver.
 class PhaseRecorder : public SimObserver {
@@ -156,6 +161,7 @@ class RepeatCommander : public CommandSource {
   bool completed() const { return completed_; }
   const std::string& outcome() const { return outcome_; }
   std::vector<EstimateRow> estimates;
+  std::vector<MpcRow> solves;
 
  private:
   VelocityCommand pilotAll(Time t) {
@@ -179,6 +185,7 @@ class RepeatCommander : public CommandSource {
       driver_ = Driver::kNavigator;
     }
     VelocityCommand c = nav_.command(t);
+    logSolve(t);
     const navigation::NavigatorStatus& st = nav_.status();
     if (st.state == NavigatorState::kHalted) {
       ++interventions_;
@@ -216,6 +223,13 @@ class RepeatCommander : public CommandSource {
       done_ = true;
     }
     return cmd;
+  }
+
+  void logSolve(Time t) {
+    const auto& r = nav_.lastMpc();
+    if (!r || r->command.stamp != t) return;  // no solve at this tick (no localization yet)
+    solves.push_back({t.seconds(), r->lateral_error_m, r->remaining_m,
+                      std::string(control::toString(r->status))});
   }
 
   void logLocalization() {
@@ -428,6 +442,16 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
       if (r.status == "localized" && scored(r.driver)) score.est_errors.push_back(r.lateral_m);
       std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%s\n", r.t_s, r.p.x(), r.p.y(),
                     r.yaw, r.lateral_m, r.status.c_str());
+      out << line;
+    }
+    checkWritten(out, f);
+  }
+  if (!driver.solves.empty()) {
+    const fs::path f = dir / "mpc.csv";
+    std::ofstream out = openCsv(f, "t_s,mpc_lateral_m,remaining_m,status");
+    for (const MpcRow& r : driver.solves) {
+      std::snprintf(line, sizeof line, "%.2f,%.4f,%.3f,%s\n", r.t_s, r.lateral_m, r.remaining_m,
+                    r.status.c_str());
       out << line;
     }
     checkWritten(out, f);

@@ -51,11 +51,12 @@ TEST(ClosedLoop, ShortRepeatIsAutonomousAccurateAndDeterministic) {
   for (const char* f : {"scenario.yaml", "metrics.json", "table.md", "map.sqlite", "teach/truth.csv",
                         "teach/gps.csv", "repeat_1/truth.csv", "repeat_1/gps.csv",
                         "repeat_1/estimate.csv", "repeat_1/commands.csv", "repeat_1/points.csv",
-                        "repeat_2/truth.csv"}) {
+                        "repeat_1/mpc.csv", "repeat_2/truth.csv"}) {
     EXPECT_TRUE(fs::is_regular_file(a / f)) << f;
   }
   EXPECT_EQ(readFile(a / "repeat_1/truth.csv").substr(0, 55),
             "t_s,x_m,y_m,z_m,yaw_rad,v_mps,gt_lateral_m,driver\n0.00,");
+  EXPECT_EQ(readFile(a / "repeat_1/mpc.csv").substr(0, 39), "t_s,mpc_lateral_m,remaining_m,status\n0.");
 
   const nlohmann::json m = readJson(a / "metrics.json");
   const nlohmann::json& s = m["summary"];
@@ -87,7 +88,7 @@ TEST(ClosedLoop, ShortRepeatIsAutonomousAccurateAndDeterministic) {
   mb.erase("timing");
   EXPECT_EQ(ma.dump(), mb.dump());
   for (const char* f : {"table.md", "repeat_1/truth.csv", "repeat_2/estimate.csv", "repeat_2/commands.csv",
-                        "repeat_1/points.csv", "teach/gps.csv"}) {
+                        "repeat_2/mpc.csv", "repeat_1/points.csv", "teach/gps.csv"}) {
     EXPECT_EQ(readFile(a / f), readFile(b / f)) << f;
   }
 }
