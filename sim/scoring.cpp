@@ -57,6 +57,8 @@ RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
     all.interventions += r.interventions;
     all.sim_time_s += r.sim_time_s;
     all.wall_time_s += r.wall_time_s;
+    all.cpu_time_s += r.cpu_time_s;
+    all.resident_mib = std::max(all.resident_mib, r.resident_mib);
     all.completed = all.completed && r.completed;
     all.corridor_breaches += r.corridor_breaches;
     for (const auto& [name, n] : r.counters) all.counters[name] += n;
@@ -106,6 +108,9 @@ nlohmann::json timingJson(const RepeatScore& r) {
   if (r.index > 0) j["index"] = r.index;
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.wall_time_s > 0.0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  j["cpu_time_s"] = r.cpu_time_s;
+  // The summary gives the peak over the repeats.
+  j["resident_mib"] = r.resident_mib;
   return j;
 }
 

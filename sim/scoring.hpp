@@ -53,6 +53,10 @@ struct RepeatScore {
   int interventions = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
+  /// Process CPU time spent in the repeat (s, all threads) and the resident memory at its end
+  /// (MiB): what a soak watches. Like wall time they vary run to run (metrics.json `timing`).
+  double cpu_time_s = 0.0;
+  double resident_mib = 0.0;
   bool completed = false;        ///< Reached the end of the path.
   std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
   /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving the robot

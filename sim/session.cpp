@@ -1,6 +1,9 @@
 #include "sim/session.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -33,6 +36,18 @@ constexpr double kStuckTimeS = 60.0;
 
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// CPU time of the whole process so far (s, all threads).
+double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+/// Resident set size now (MiB) from /proc/self/statm (Linux); 0 where it cannot be read.
+double residentMib() {
+  std::ifstream statm("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0.0;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+         (1024.0 * 1024.0);
 }
 
 /// Seed of a phase's models: the teach keeps the scenario seed (its sensors match `rtr dataset`),
@@ -583,6 +598,7 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
     for (int i = 0; i < phase.repeat_count; ++i) {
       ++k;
       const auto phase_start = Clock::now();
+      const double phase_cpu_start = processCpuSeconds();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
       // A world fault (moved objects, obstacles, ice) changes the world after the teach.
       std::shared_ptr<SimWorld> repeat_world = world;
@@ -646,6 +662,8 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       score.label = phase.label;
       score.sim_time_s = r.sim_time.seconds();
       score.wall_time_s = secondsSince(phase_start);
+      score.cpu_time_s = processCpuSeconds() - phase_cpu_start;
+      score.resident_mib = residentMib();
       session.repeats.push_back(std::move(score));
     }
   }

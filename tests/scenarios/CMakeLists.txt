@@ -25,3 +25,15 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(run.${route} PROPERTIES LABELS long TIMEOUT 7200)
 endforeach()
+# Soak (issue: hardening): ten repeats in one process, memory and CPU per repeat flat. The short
+# one takes a few minutes; the routes take hours together (label long as well).
+add_test(NAME soak.short_repeat
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:rtr> scenarios/ci/short_repeat.yaml 10
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(soak.short_repeat PROPERTIES LABELS "soak;long" TIMEOUT 3600)
+foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
+  add_test(NAME soak.${route}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml 10
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(soak.${route} PROPERTIES LABELS "soak;long" TIMEOUT 14400)
+endforeach()
