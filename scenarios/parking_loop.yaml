@@ -1,5 +1,6 @@
 # Parking Loop (REFERENCE.md §5): 368 m among fences, parked vehicles, trees and bushes.
-# Teach: the route driven once by the scripted pilot at 1 m/s; repeats come with the closed-loop issue.
+# Teach: the route driven once by the scripted pilot at 1 m/s, then three repeats driven by the
+# Navigator (the README's main job).
 name: parking_loop
 world: worlds/parking_loop.yaml
 seed: 1

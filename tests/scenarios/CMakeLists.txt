@@ -25,6 +25,10 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(run.${route} PROPERTIES LABELS long TIMEOUT 7200)
 endforeach()
+add_test(NAME run.parking_scan_drop
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/faults/parking_scan_drop.yaml
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.parking_scan_drop PROPERTIES LABELS long TIMEOUT 7200)
 # Soak (issue: hardening): ten repeats in one process, memory and CPU per repeat flat. The short
 # one takes a few minutes; the routes take hours together (label long as well).
 add_test(NAME soak.short_repeat

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One field route closed loop (label long): `rtr run` completes 1 teach + the scenario's repeats and
 # meets the bar: 100% autonomy, no interventions, ground-truth lateral RMSE under 0.15 m,
-# the T&R-estimated RMSE smaller than the GPS-measured one where RTK has a fix.
+# the T&R-estimated RMSE smaller than the GPS-measured one where RTK has a fix, and no corridor
+# breach. Fault scenarios whose expected behaviour is "keep going" use it too.
 set -u
 rtr=$1 scenario=$2
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
@@ -13,6 +14,7 @@ s = json.load(open(sys.argv[1]))["summary"]
 fail = []
 if s["autonomy_rate"] < 1.0: fail.append(f"autonomy_rate {s['autonomy_rate']}")
 if s["interventions"] != 0: fail.append(f"interventions {s['interventions']}")
+if s["corridor_breaches"] != 0: fail.append(f"corridor_breaches {s['corridor_breaches']}")
 if not s["gt_lateral_rmse_m"] < 0.15: fail.append(f"gt_lateral_rmse_m {s['gt_lateral_rmse_m']}")
 if s["gps_lateral_rmse_m"] is not None and not s["est_lateral_rmse_m"] < s["gps_lateral_rmse_m"]:
     fail.append("est_lateral_rmse_m not below gps_lateral_rmse_m")
