@@ -13,9 +13,12 @@ namespace rtr::radar {
 
 struct PointExtractorConfig {
   DetectorConfig detector;
-  /// Gate (m): near-range transmit leakage fills the first metre; 1.0 and 69 m were used on the
-  /// Warthog at 4 Hz (REFERENCE.md §1.1).
-  double min_range_m = 1.0;
+  /// Gate (m). Near-range transmit leakage is bright for the first metres and fixed to the
+  /// sensor, and points that move with the sensor pull odometry towards standing still (on the
+  /// simulated Parking Loop the points under 2.5 m sat 0.27 m from their map neighbours, ahead
+  /// of the robot). Consumers of Navtech data blank the first 2.5 m (REFERENCE.md §4); 69 m was
+  /// the Warthog's maximum at 4 Hz (REFERENCE.md §1.1; it used 1.0 m as minimum).
+  double min_range_m = 2.5;
   double max_range_m = 69.0;
   void validate() const;
 };
