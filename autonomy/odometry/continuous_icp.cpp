@@ -18,6 +18,10 @@ void IcpConfig::validate() const {
   checkConfig(pairing_shrink > 0.0 && pairing_shrink <= 1.0, "pairing_shrink", "must be in (0, 1]");
   checkConfig(cauchy_k > 0.0, "cauchy_k", "must be positive");
   checkConfig(point_sigma_m > 0.0, "point_sigma_m", "must be positive");
+  checkConfig(std::isfinite(line_radius_m) && line_radius_m >= 0.0, "line_radius_m",
+              "must be finite and >= 0 (0: point-to-point)");
+  checkConfig(line_eigen_ratio > 0.0 && line_eigen_ratio < 1.0, "line_eigen_ratio",
+              "must be in (0, 1)");
   checkConfig(converged_translation_m > 0.0, "converged_translation_m", "must be positive");
   checkConfig(converged_rotation_rad > 0.0, "converged_rotation_rad", "must be positive");
   checkConfig(min_matched_points >= 1, "min_matched_points", "must be at least 1");
@@ -67,27 +71,76 @@ Vec3 pointError(const Vec3& p_map, const Vec3& p_robot, const SE3& T,
   return p_map - T * p_robot;
 }
 
+IcpMap::IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
+               std::vector<PointMoments> moments)
+    : tree_(std::move(points)),
+      radius_m_(line_radius_m),
+      eigen_ratio_(line_eigen_ratio),
+      moments_(std::move(moments)),
+      known_(tree_.size(), 0),
+      projection_(tree_.size(), Mat3::Identity()) {}
+
+Vec3 IcpMap::lineDirection(int index) const {
+  if (radius_m_ <= 0.0) return Vec3::Zero();
+  const auto neighbours = tree_.radius(tree_.point(index), radius_m_);
+  PointMoments m;
+  const bool with_moments = moments_.size() == tree_.size();
+  for (const auto& n : neighbours) {
+    if (with_moments) {
+      m.add(moments_[n.index]);
+    } else {
+      m.add(tree_.point(n.index));
+    }
+  }
+  if (m.count < 3.0) return Vec3::Zero();
+  // Centred about the query point (numerically benign for world coordinates far from 0).
+  const Vec3 o = tree_.point(index);
+  const Vec3 mean = m.sum / m.count - o;
+  const Mat3 cov = (m.outer - m.sum * o.transpose() - o * m.sum.transpose()) / m.count +
+                   o * o.transpose() - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);  // eigenvalues ascending
+  const Vec3 ev = eig.eigenvalues();
+  if (!(ev(2) > 0.0) || ev(1) >= eigen_ratio_ * ev(2)) return Vec3::Zero();
+  return eig.eigenvectors().col(2);
+}
+
+const Mat3& IcpMap::projection(int index) const {
+  if (!known_[index]) {
+    const Vec3 l = lineDirection(index);
+    projection_[index] = Mat3::Identity() - l * l.transpose();
+    known_[index] = 1;
+  }
+  return projection_[index];
+}
+
 namespace {
 
+// Unknowns: [d_T (6); d_w (6); d_b (1)].
+using Vec13 = Eigen::Matrix<double, 13, 1>;
+using Mat13 = Eigen::Matrix<double, 13, 13>;
+
 struct Linearization {
-  Mat12 H = Mat12::Zero();
-  Vec12 g = Vec12::Zero();
+  Mat13 H = Mat13::Zero();
+  Vec13 g = Vec13::Zero();
   double cost = 0.0;
   int matched = 0;
 };
 
-// Eq. (10)-(11) terms at the current estimate.
-Linearization linearize(const std::vector<IcpPoint>& points, const KdTree<3>& map,
-                        const TrajectoryState& x, const IcpPriors& priors, const IcpConfig& cfg,
-                        double pairing_m) {
+// Eq. (10)-(11) terms at the current estimate (x, b).
+Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
+                        const TrajectoryState& x, double b, const IcpPriors& priors,
+                        const IcpConfig& cfg, double pairing_m) {
   Linearization lin;
   const CauchyLoss loss(cfg.cauchy_k);
   const double inv_s2 = 1.0 / (cfg.point_sigma_m * cfg.point_sigma_m);
   const ScanTrajectory trajectory(x, priors.previous);
+  const KdTree<3>& tree = map.tree();
   GpPose<12> pose;
   Time pose_stamp{-1};
   bool have_pose = false;
   Eigen::Matrix<double, 3, 6> Je;
+  auto H = lin.H.topLeftCorner<12, 12>();
+  auto g = lin.g.head<12>();
   for (const IcpPoint& pt : points) {
     if (!have_pose || pt.stamp != pose_stamp) {  // points of one azimuth share their pose
       pose = trajectory.poseAt(pt.stamp);
@@ -95,14 +148,15 @@ Linearization linearize(const std::vector<IcpPoint>& points, const KdTree<3>& ma
       have_pose = true;
     }
     const Vec3 p_world = pose.T_world_robot * pt.p_robot;
-    const auto nn = map.nearest(p_world, pairing_m);
+    const auto nn = tree.nearest(p_world, pairing_m);
     if (!nn) continue;
-    const Vec3 e = pointError(map.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
+    const Mat3& P = map.projection(nn->index);
+    const Vec3 e = P * pointError(tree.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
     const double u = e.squaredNorm() * inv_s2;
     const double w = inv_s2 * loss.weight(u);  // IRLS weight of the Cauchy loss, eq. (10)
-    const Eigen::Matrix<double, 3, 12> J = Je * pose.J;
-    lin.H.noalias() += w * J.transpose() * J;
-    lin.g.noalias() += w * J.transpose() * e;
+    const Eigen::Matrix<double, 3, 12> J = P * Je * pose.J;
+    H.noalias() += w * J.transpose() * J;
+    g.noalias() += w * J.transpose() * e;
     lin.cost += loss.cost(u);
     ++lin.matched;
   }
@@ -110,32 +164,72 @@ Linearization linearize(const std::vector<IcpPoint>& points, const KdTree<3>& ma
     const PriorError p = wnoaPriorError(*priors.previous, x);
     const double dt = (x.stamp - priors.previous->stamp).seconds();
     const Mat12 Qinv = wnoaCovariance(dt, priors.qc).inverse();
-    lin.H.noalias() += p.J_x2.transpose() * Qinv * p.J_x2;
-    lin.g.noalias() += p.J_x2.transpose() * Qinv * p.error;
+    H.noalias() += p.J_x2.transpose() * Qinv * p.J_x2;
+    g.noalias() += p.J_x2.transpose() * Qinv * p.error;
     lin.cost += 0.5 * p.error.dot(Qinv * p.error);
     if (priors.gyro_dpsi_rad) {
-      const YawIncrementError y =
-          yawIncrementError(priors.previous->T_world_robot, x.T_world_robot, *priors.gyro_dpsi_rad);
+      // Eq. (7) on the bias-corrected increment dpsi - b dt: de/db = -dt de/d(dpsi).
+      const YawIncrementError y = yawIncrementError(priors.previous->T_world_robot,
+                                                    x.T_world_robot, *priors.gyro_dpsi_rad - b * dt);
       const double inv_var = 1.0 / priors.gyro_variance_rad2;
-      lin.H.topLeftCorner<6, 6>().noalias() += inv_var * y.J_T2.transpose() * y.J_T2;
-      lin.g.head<6>().noalias() += inv_var * y.J_T2.transpose() * y.error;
+      Vec13 J = Vec13::Zero();
+      J.head<6>() = y.J_T2.transpose();
+      J(12) = -y.J_dpsi * dt;
+      lin.H.noalias() += inv_var * J * J.transpose();
+      lin.g.noalias() += inv_var * J * y.error;
       lin.cost += 0.5 * inv_var * y.error * y.error;
     }
+  }
+  if (priors.gyro_rate_radps) {
+    // Eq. (8): e = (w_gyro - b) - w_z, de/dw_z = -1, de/db = -1.
+    const double e = *priors.gyro_rate_radps - b - x.w_robot(5);
+    const double inv_var = 1.0 / priors.gyro_rate_variance;
+    Vec13 J = Vec13::Zero();
+    J(11) = -1.0;
+    J(12) = -1.0;
+    lin.H.noalias() += inv_var * J * J.transpose();
+    lin.g.noalias() += inv_var * J * e;
+    lin.cost += 0.5 * inv_var * e * e;
+  }
+  if (priors.gyro_bias) {
+    const double e = b - priors.gyro_bias->mean_radps;
+    const double inv_var = 1.0 / priors.gyro_bias->variance;
+    lin.H(12, 12) += inv_var;
+    lin.g(12) += inv_var * e;
+    lin.cost += 0.5 * inv_var * e * e;
   }
   return lin;
 }
 
 }  // namespace
 
-IcpResult solveIcp(const std::vector<IcpPoint>& points, const KdTree<3>& map,
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
+  return solveIcp(points, IcpMap(map_world, cfg.line_radius_m, cfg.line_eigen_ratio), guess,
+                  priors, cfg);
+}
+
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
                    const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
   IcpResult result;
   result.state = guess;
   TrajectoryState x = guess;
+  const bool with_bias = priors.gyro_bias.has_value();
+  double b = with_bias ? priors.gyro_bias->mean_radps : 0.0;
+  result.gyro_bias_radps = b;
+  result.gyro_bias_variance = with_bias ? priors.gyro_bias->variance : 0.0;
   double pairing = cfg.initial_pairing_m;
+  // Unknowns solved: the pose always; the velocity with a previous state (without it a scan taken
+  // at one time cannot tell it); the bias with its prior.
   const bool with_velocity = priors.previous != nullptr;
+  std::vector<int> active;
+  for (int i = 0; i < 6; ++i) active.push_back(i);
+  if (with_velocity)
+    for (int i = 6; i < 12; ++i) active.push_back(i);
+  if (with_bias) active.push_back(12);
+  const int n = static_cast<int>(active.size());
   for (int it = 0; it < cfg.max_iterations; ++it) {
-    const Linearization lin = linearize(points, map, x, priors, cfg, pairing);
+    const Linearization lin = linearize(points, map, x, b, priors, cfg, pairing);
     result.iterations = it + 1;
     result.matched = lin.matched;
     result.cost = lin.cost;
@@ -145,19 +239,30 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const KdTree<3>& map,
       result.state = guess;
       return result;
     }
-    Vec12 d = Vec12::Zero();
-    if (with_velocity) {
-      d = lin.H.ldlt().solve(-lin.g);
-    } else {
-      d.head<6>() = lin.H.topLeftCorner<6, 6>().ldlt().solve(-lin.g.head<6>());
+    Eigen::MatrixXd Hs(n, n);
+    Eigen::VectorXd gs(n);
+    for (int r = 0; r < n; ++r) {
+      gs(r) = lin.g(active[r]);
+      for (int c = 0; c < n; ++c) Hs(r, c) = lin.H(active[r], active[c]);
     }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Hs);
+    const Eigen::VectorXd ds = ldlt.solve(-gs);
+    Vec13 d = Vec13::Zero();
+    for (int r = 0; r < n; ++r) d(active[r]) = ds(r);
     if (!d.allFinite() || !std::isfinite(lin.cost)) {
       result.status = IcpStatus::kDiverged;
       result.state = guess;
       return result;
     }
     x.T_world_robot = x.T_world_robot * SE3::exp(d.head<6>());  // eq. (11)
-    x.w_robot += d.tail<6>();
+    x.w_robot += d.segment<6>(6);
+    b += d(12);
+    if (with_bias) {
+      // Posterior variance of b: its diagonal entry of the inverse Hessian.
+      Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
+      unit(n - 1) = 1.0;
+      result.gyro_bias_variance = ldlt.solve(unit)(n - 1);
+    }
     const bool at_final = pairing <= cfg.final_pairing_m;
     pairing = std::max(cfg.final_pairing_m, pairing * cfg.pairing_shrink);
     if (at_final && d.head<3>().norm() < cfg.converged_translation_m &&
@@ -168,6 +273,7 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const KdTree<3>& map,
     result.status = IcpStatus::kMaxIterations;
   }
   result.state = x;
+  result.gyro_bias_radps = b;
   return result;
 }
 

@@ -3,20 +3,34 @@
 // x_i = {T_i, w_i} at the scan stamp by Gauss-Newton with iteratively reweighted Cauchy residuals,
 // the WNOA prior to the previous (locked) state x_{i-1}, and optionally the gyro yaw increment.
 //
-//  (9)  point residual  e_j = p_m - T(t_j) p_j,  p_j = T_robot_radar q_j the point in the robot
-//       frame, T(t_j) the GP pose at its timestamp (eqs. (3)-(4)); p_m its nearest map point
-//       (1-NN in the world frame within the pairing distance).
-//       de_j/dd = -C(t_j) [I, -p_j^] J_pose, with J_pose from interpolatePose/extrapolatePose.
-//  (10) cost  J = sum_j rho(|e_j|^2 / s^2) + 1/2 e_p^T Q(dt)^-1 e_p + 1/2 e_g^2 / var_g,
-//       Cauchy rho(u) = k^2/2 ln(1 + u/k^2), IRLS weight rho'(u) = 1 / (1 + u/k^2).
-//  (11) Gauss-Newton step  (sum J^T W J) d = -(sum J^T W e);  T_i <- T_i exp(d_T), w_i += d_w.
+//  (9)  point residual  e_j = P_m (p_m - T(t_j) p_j),  p_j = T_robot_radar q_j the point in the
+//       robot frame, T(t_j) the GP pose at its timestamp (eqs. (3)-(4)); p_m its nearest map point
+//       (1-NN in the world frame within the pairing distance). P_m = I (point-to-point, as
+//       published) unless the map around p_m is a line with direction l (a fence, a wall, a row of
+//       cars seen by a 2-D radar): then P_m = I - l l^T drops the component along the line.
+//       de_j/dd = -P_m C(t_j) [I, -p_j^] J_pose, J_pose from interpolatePose/extrapolatePose.
+//       Why the projection: a radar samples a surface at its azimuths, so the samples of
+//       consecutive scans sit at the same bearings, not at the same places; pairing a sample with
+//       the nearest old sample along a surface pulls the estimate towards the old sensor pose (on
+//       the simulated Parking Loop, point-to-point against the previous scan alone came out 5 %
+//       short per scan). Across the line the pairing is unbiased.
+//  (10) cost  J = sum_j rho(|e_j|^2 / s^2) + 1/2 e_p^T Q(dt)^-1 e_p + 1/2 e_g^2 / var_g
+//                 + 1/2 e_r^2 / var_r + 1/2 (b - b_prior)^2 / var_b,
+//       Cauchy rho(u) = k^2/2 ln(1 + u/k^2), IRLS weight rho'(u) = 1 / (1 + u/k^2);
+//       e_g the yaw-increment factor with the gyro bias b removed from the preintegrated yaw
+//       (dpsi - b dt), e_r = (w_gyro - b) - w_z the yaw-rate factor at t_i (eq. (8) of
+//       gyro_factors.hpp), b the gyro's yaw-rate bias with its prior from the previous scans.
+//  (11) Gauss-Newton step  (sum J^T W J) d = -(sum J^T W e);  T_i <- T_i exp(d_T), w_i += d_w,
+//       b += d_b (the 13th unknown, only when a bias prior is given).
 // Points before t_i are interpolated between x_{i-1} and x_i, points after it are extrapolated
 // from x_i (no later state exists yet). Without a previous state only the pose is solved and the
 // velocity is held at its guess (with no prior it is unobservable from a scan taken at one time).
+#include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "autonomy/common/kdtree.hpp"
+#include "autonomy/odometry/voxel_map.hpp"
 #include "autonomy/odometry/wnoa_trajectory.hpp"
 
 namespace rtr::odometry {
@@ -34,6 +48,13 @@ struct IcpConfig {
   double cauchy_k = 0.8;
   /// Point residual standard deviation (m) per axis: 1 m makes k act in metres, as published.
   double point_sigma_m = 1.0;
+  /// Point-to-line residuals (eq. (9)): a map point whose neighbours within line_radius_m
+  /// (at least 3 points) have a covariance with second eigenvalue below line_eigen_ratio times
+  /// the first lies on a line, and residuals paired with it lose their component along that
+  /// line. 1 m spans two 0.5 m map voxels each side; 0.1 = a spread across the line under a
+  /// third of the spread along it. line_radius_m = 0 gives point-to-point everywhere.
+  double line_radius_m = 1.0;
+  double line_eigen_ratio = 0.1;
   /// Convergence: step below these (m, rad) once the pairing distance is at its final value.
   double converged_translation_m = 1e-3;
   double converged_rotation_rad = 1e-4;
@@ -47,12 +68,23 @@ struct IcpPoint {
   Time stamp;    ///< its azimuth's timestamp
 };
 
+/// The gyro's yaw-rate bias as an unknown: its prior mean and variance (from the previous scans).
+struct GyroBiasPrior {
+  double mean_radps = 0.0;
+  double variance = 0.0;
+};
+
 /// Terms besides the points. `previous` (locked) enables interpolation and the WNOA prior.
 struct IcpPriors {
   const TrajectoryState* previous = nullptr;
   Vec6 qc = Vec6::Ones();
-  std::optional<double> gyro_dpsi_rad;  ///< preintegrated yaw over [previous, scan], eq. (6)
+  std::optional<double> gyro_dpsi_rad;  ///< raw preintegrated yaw over [previous, scan], eq. (6)
   double gyro_variance_rad2 = 1e-7;
+  /// Raw gyro yaw rate at the scan stamp (the mean over the scan) and its variance: eq. (8).
+  std::optional<double> gyro_rate_radps;
+  double gyro_rate_variance = 1e-7;
+  /// Estimate the gyro bias b (the gyro terms use rate - b); without it b = 0 and is not solved.
+  std::optional<GyroBiasPrior> gyro_bias;
 };
 
 enum class IcpStatus {
@@ -70,10 +102,39 @@ struct IcpResult {
   int matched = 0;
   double matched_ratio = 0.0;
   double cost = 0.0;  ///< eq. (10) at the final linearisation point
+  /// With a bias prior: the bias estimate and its variance (the inverse Gauss-Newton Hessian).
+  double gyro_bias_radps = 0.0;
+  double gyro_bias_variance = 0.0;
+};
+
+/// The map of one registration: the points in a kd-tree and, per point, the projection P_m of
+/// eq. (9), computed the first time a residual pairs with that point (not thread-safe). The line
+/// test uses the points within line_radius_m, or, when `moments` are given (one per point, e.g.
+/// VoxelMap::moments()), every point those map points stand for: at grazing incidence a wall's
+/// kept points are metres apart, but each voxel has seen the wall at several places.
+class IcpMap {
+ public:
+  IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
+         std::vector<PointMoments> moments = {});
+  const KdTree<3>& tree() const { return tree_; }
+  /// P_m: I, or I - l l^T for a point on a line (eq. (9)).
+  const Mat3& projection(int index) const;
+  /// The line direction at the point, or zero when it is not on a line.
+  Vec3 lineDirection(int index) const;
+
+ private:
+  KdTree<3> tree_;
+  double radius_m_, eigen_ratio_;
+  std::vector<PointMoments> moments_;
+  mutable std::vector<std::int8_t> known_;  // 0 unknown, 1 computed
+  mutable std::vector<Mat3> projection_;
 };
 
 /// Registers `points` against `map` (world frame) starting from `guess` (its stamp is t_i).
-IcpResult solveIcp(const std::vector<IcpPoint>& points, const KdTree<3>& map,
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& config);
+/// The same against bare points with config.line_radius_m (a convenience for tests and tools).
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,
                    const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& config);
 
 /// The pose of the robot at a point's time given the solved state and the previous one (may be

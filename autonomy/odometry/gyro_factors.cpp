@@ -38,6 +38,7 @@ YawIncrementError yawIncrementError(const SE3& T1, const SE3& T2, double dpsi) {
   out.J_T2.setZero();
   out.J_T1.tail<3>() = -SO3::leftJacobianInverse(phi).row(2);
   out.J_T2.tail<3>() = SO3::rightJacobianInverse(phi).row(2) * Cz.matrix();
+  out.J_dpsi = -SO3::rightJacobianInverse(phi)(2, 2);
   return out;
 }
 

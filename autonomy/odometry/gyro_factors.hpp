@@ -7,7 +7,8 @@
 //  (7) yaw-increment factor  e = [0 0 1] Log(C_1^T C_2 C_z(dpsi)^T),  C_i = C_world_robot(t_i)
 //      Jacobians with C_i <- C_i exp(phi_i):  E = C_1^T C_2 C_z^T becomes
 //      exp(-phi_1) E exp(C_z phi_2), so de/dphi_1 = -[0 0 1] J_l^-1(Log E),
-//      de/dphi_2 = [0 0 1] J_r^-1(Log E) C_z (eq. (5) on SO(3)).
+//      de/dphi_2 = [0 0 1] J_r^-1(Log E) C_z (eq. (5) on SO(3)); and since C_z(dpsi + a)^T =
+//      C_z(dpsi)^T exp(-a z^), de/d(dpsi) = -[0 0 1] J_r^-1(Log E) z (for the gyro bias).
 //  (8) yaw-rate factor  e = w_z,measured - w_robot[5]   (de/dw = -[0 0 0 0 0 1]).
 #include <deque>
 #include <optional>
@@ -29,6 +30,7 @@ struct YawIncrementError {
   double error = 0.0;
   Eigen::Matrix<double, 1, 6> J_T1;  ///< with respect to the pose perturbation [rho; phi] of T_1
   Eigen::Matrix<double, 1, 6> J_T2;
+  double J_dpsi = 0.0;  ///< with respect to the preintegrated yaw dpsi
 };
 /// Eq. (7).
 YawIncrementError yawIncrementError(const SE3& T_world_robot1, const SE3& T_world_robot2,

@@ -17,6 +17,9 @@ void OdometryConfig::validate() const {
   checkConfig(gyro_variance_rad2 > 0.0, "gyro_variance_rad2", "must be positive");
   checkConfig(gyro_rate_variance > 0.0, "gyro_rate_variance", "must be positive");
   checkConfig(max_gyro_gap_s > 0.0, "max_gyro_gap_s", "must be positive");
+  checkConfig(gyro_bias_sigma_radps > 0.0, "gyro_bias_sigma_radps", "must be positive");
+  checkConfig(gyro_bias_walk_radps_per_sqrt_s >= 0.0, "gyro_bias_walk_radps_per_sqrt_s",
+              "must be >= 0");
   checkConfig(map_voxel_m > 0.0, "map_voxel_m", "must be positive");
   checkConfig(map_lifetime_scans >= 1, "map_lifetime_scans", "must be at least 1");
   checkConfig(scan_voxel_m >= 0.0, "scan_voxel_m", "must be >= 0 (0 keeps every point)");
@@ -44,7 +47,13 @@ const char* toString(OdometryStatus status) {
 }
 
 RadarGyroOdometry::RadarGyroOdometry(const OdometryConfig& config)
-    : config_((config.validate(), config)), map_(config.map_voxel_m, config.map_lifetime_scans) {}
+    : config_((config.validate(), config)),
+      map_(config.map_voxel_m, config.map_lifetime_scans),
+      bias_variance_(config.gyro_bias_sigma_radps * config.gyro_bias_sigma_radps) {}
+
+double RadarGyroOdometry::correctedRate(const GyroSample& sample) const {
+  return robotYawRate(sample, config_.C_robot_gyro) - bias_;
+}
 
 TrajectoryState RadarGyroOdometry::gyroExtrapolate(const TrajectoryState& locked,
                                                    const GyroSample& sample) const {
@@ -55,7 +64,7 @@ TrajectoryState RadarGyroOdometry::gyroExtrapolate(const TrajectoryState& locked
   const double dt = (sample.stamp - locked.stamp).seconds();
   if (dt <= 0.0) return x;
   const Mat12 Qinv = wnoaCovariance(dt, config_.qc).inverse();
-  const double rate = robotYawRate(sample, config_.C_robot_gyro);
+  const double rate = correctedRate(sample);
   for (int it = 0; it < 2; ++it) {
     const PriorError p = wnoaPriorError(locked, x);
     Mat12 H = p.J_x2.transpose() * Qinv * p.J_x2;
@@ -144,7 +153,7 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
   if (first && config_.use_gyro && !gyro_.empty() && gyro_.back().stamp <= scan_stamp) {
     // The first scan's velocity is unknown but its yaw rate is measured: starting while turning
     // then does not shear the first map.
-    guess.w_robot(5) = robotYawRate(gyro_.back(), config_.C_robot_gyro);
+    guess.w_robot(5) = correctedRate(gyro_.back());
   }
   if (!first) {
     rebuildChain(*previous, scan_stamp);
@@ -166,13 +175,39 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
     priors.previous = previous;
     priors.qc = config_.qc;
     if (config_.use_gyro) {
-      priors.gyro_dpsi_rad = integrateYaw(gyro_, previous->stamp, scan_stamp, config_.C_robot_gyro,
-                                          Time::fromSeconds(config_.max_gyro_gap_s));
+      const Time max_gap = Time::fromSeconds(config_.max_gyro_gap_s);
+      priors.gyro_dpsi_rad =
+          integrateYaw(gyro_, previous->stamp, scan_stamp, config_.C_robot_gyro, max_gap);
       priors.gyro_variance_rad2 = config_.gyro_variance_rad2;
+      if (config_.gyro_rate_in_scan && !cloud.points.empty()) {
+        // The mean rate over the window the scan spans symmetrically about its stamp: the rate
+        // at the stamp when the rate changes linearly (the WNOA model).
+        Time first = cloud.points.front().stamp, last = first;
+        for (const Point& p : cloud.points) {
+          first = std::min(first, p.stamp);
+          last = std::max(last, p.stamp);
+        }
+        const Time half = std::min(scan_stamp - first, last - scan_stamp);
+        if (half > Time{}) {
+          const auto dpsi = integrateYaw(gyro_, scan_stamp - half, scan_stamp + half,
+                                         config_.C_robot_gyro, max_gap);
+          if (dpsi) priors.gyro_rate_radps = *dpsi / (2.0 * half.seconds());
+          priors.gyro_rate_variance = config_.gyro_rate_variance;
+        }
+      }
+      if (config_.estimate_gyro_bias && (priors.gyro_dpsi_rad || priors.gyro_rate_radps)) {
+        const double dt = (scan_stamp - previous->stamp).seconds();
+        const double walk = config_.gyro_bias_walk_radps_per_sqrt_s;
+        priors.gyro_bias = GyroBiasPrior{bias_, bias_variance_ + walk * walk * dt};
+      } else if (priors.gyro_dpsi_rad) {
+        *priors.gyro_dpsi_rad -= bias_ * (scan_stamp - previous->stamp).seconds();
+      }
+      if (!priors.gyro_bias && priors.gyro_rate_radps) *priors.gyro_rate_radps -= bias_;
     }
     result.gyro_used = priors.gyro_dpsi_rad.has_value();
-    const KdTree<3> tree(map_.points());
-    const IcpResult icp = solveIcp(points, tree, guess, priors, config_.icp);
+    const IcpMap icp_map(map_.points(), config_.icp.line_radius_m, config_.icp.line_eigen_ratio,
+                         map_.moments());
+    const IcpResult icp = solveIcp(points, icp_map, guess, priors, config_.icp);
     result.iterations = icp.iterations;
     result.matched_ratio = icp.matched_ratio;
     result.cost = icp.cost;
@@ -190,7 +225,15 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
         result.status = OdometryStatus::kDiverged;
         break;
     }
-    if (result.accepted()) estimate = icp.state;
+    if (result.accepted()) {
+      estimate = icp.state;
+      if (priors.gyro_bias) {
+        bias_ = icp.gyro_bias_radps;
+        bias_variance_ = icp.gyro_bias_variance;
+      }
+    } else if (priors.gyro_bias) {
+      bias_variance_ = priors.gyro_bias->variance;  // the walk goes on without a measurement
+    }
   }
 
   if (result.accepted()) {
@@ -221,6 +264,7 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
   result.T_world_robot = estimate.T_world_robot;
   result.velocity = estimate.w_robot;
   result.map_points = static_cast<int>(map_.size());
+  result.gyro_bias_radps = bias_;
   return result;
 }
 

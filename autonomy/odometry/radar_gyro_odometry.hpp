@@ -33,8 +33,22 @@ struct OdometryConfig {
   Vec6 qc = (Vec6() << 1.0, 1e-4, 1e-4, 1e-4, 1e-4, 0.01).finished();
   /// Variance of the preintegrated yaw increment between scans (rad^2, REFERENCE.md §1.2).
   double gyro_variance_rad2 = 1e-7;
-  /// Variance of the 100 Hz yaw-rate factor ((rad/s)^2, REFERENCE.md §1.2).
+  /// Variance of the yaw-rate factor ((rad/s)^2, REFERENCE.md §1.2): in the 100 Hz extrapolation
+  /// and, on the scan's mean rate, in the scan's own problem (pins its yaw rate to the gyro).
   double gyro_rate_variance = 1e-7;
+  /// The yaw-rate factor in each scan's problem (eq. (8) at the scan stamp, the gyro's mean rate
+  /// over the scan). Without it the yaw rate comes from the motion compensation of the points,
+  /// which the WNOA prior turns into sideways drift when it is biased.
+  bool gyro_rate_in_scan = true;
+  /// Online gyro bias: a yaw-rate bias b estimated with each scan (the radar sees the rotation
+  /// the gyro integrates), a random walk between scans. Initial sigma: the residual of the
+  /// driver's standstill calibration of an ICM-20948-class MEMS gyro (datasheet temperature
+  /// drift +/-0.05 deg/s per degC, read as 0.05 deg/s = 8.7e-4 rad/s). Walk: 5e-6 rad/s per
+  /// sqrt(s) lets b move by a bias instability of about 20 deg/h (1e-4 rad/s) in 400 s; a
+  /// faster walk lets local radar rotation errors into b (measured on the simulated loops).
+  bool estimate_gyro_bias = true;
+  double gyro_bias_sigma_radps = 8.7e-4;
+  double gyro_bias_walk_radps_per_sqrt_s = 5e-6;
   /// A held gyro rate older than this (s) is stale: no gyro factor for that scan (five samples
   /// missing at 100 Hz).
   double max_gyro_gap_s = 0.05;
@@ -68,6 +82,7 @@ struct OdometryResult {
   int num_points = 0;          ///< scan points used after thinning
   int map_points = 0;          ///< sliding map size after the update
   bool gyro_used = false;      ///< the preintegration factor was part of the problem
+  double gyro_bias_radps = 0.0;  ///< the gyro yaw-rate bias estimate after this scan
   SE3 T_world_robot;           ///< the state at the scan stamp (the prior if rejected)
   Vec6 velocity = Vec6::Zero();
   /// The scan's estimate came from ICP (converged or used its budget) or started the map.
@@ -98,6 +113,9 @@ class RadarGyroOdometry {
   bool initialized() const { return !chain_.empty(); }
   const VoxelMap& map() const { return map_; }
   const OdometryConfig& config() const { return config_; }
+  /// The gyro yaw-rate bias estimate (rad/s) and its variance.
+  double gyroBias() const { return bias_; }
+  double gyroBiasVariance() const { return bias_variance_; }
 
  private:
   /// Eq. (8) problem: the state at `sample.stamp` from `locked`.
@@ -111,6 +129,9 @@ class RadarGyroOdometry {
   std::deque<GyroSample> gyro_;
   std::vector<TrajectoryState> scan_history_;  // the last two scan states
   std::vector<TrajectoryState> chain_;         // scan state + gyro-extrapolated states after it
+  double bias_ = 0.0, bias_variance_ = 0.0;    // gyro yaw-rate bias estimate (rad/s)
+  /// Yaw rate of a sample in the robot frame with the bias estimate removed.
+  double correctedRate(const GyroSample& sample) const;
 };
 
 }  // namespace rtr::odometry

@@ -26,8 +26,10 @@ std::vector<int> voxelDownsample(const std::vector<Vec3>& points, double voxel_s
 
 void VoxelMap::insert(const std::vector<Vec3>& points_world, std::int64_t scan_index) {
   for (const Vec3& p : points_world) {
-    auto [it, inserted] = voxels_.try_emplace(VoxelKey::of(p, voxel_size_m_), Voxel{p, scan_index});
+    auto [it, inserted] =
+        voxels_.try_emplace(VoxelKey::of(p, voxel_size_m_), Voxel{p, scan_index, {}});
     if (!inserted) it->second.last_seen = scan_index;
+    it->second.moments.add(p);
   }
 }
 
@@ -40,6 +42,13 @@ std::vector<Vec3> VoxelMap::points() const {
   std::vector<Vec3> out;
   out.reserve(voxels_.size());
   for (const auto& [key, voxel] : voxels_) out.push_back(voxel.point);
+  return out;
+}
+
+std::vector<PointMoments> VoxelMap::moments() const {
+  std::vector<PointMoments> out;
+  out.reserve(voxels_.size());
+  for (const auto& [key, voxel] : voxels_) out.push_back(voxel.moments);
   return out;
 }
 

@@ -2,7 +2,10 @@
 // VoxelMap: the sliding local map of the odometry (REFERENCE.md §1.2). A hash of cubic voxels
 // (0.5 m) holding one point each (the first one seen, as in KISS-ICP), in the world (odometry)
 // frame. Every voxel remembers the last scan that observed it and is dropped once it has not been
-// re-observed for `lifetime_scans` scans, so the map is roughly the last few scans.
+// re-observed for `lifetime_scans` scans, so the map is roughly the last few scans. Each voxel also
+// keeps the moments (count, sum, sum of outer products) of every point that fell into it: the
+// shape of the surface there, sampled by several scans from several places, which a single kept
+// point does not show (see IcpMap).
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -25,6 +28,23 @@ struct VoxelKeyHash {
   }
 };
 
+/// Count, sum and sum of outer products of a set of points.
+struct PointMoments {
+  double count = 0.0;
+  Vec3 sum = Vec3::Zero();
+  Mat3 outer = Mat3::Zero();
+  void add(const Vec3& p) {
+    count += 1.0;
+    sum += p;
+    outer.noalias() += p * p.transpose();
+  }
+  void add(const PointMoments& m) {
+    count += m.count;
+    sum += m.sum;
+    outer += m.outer;
+  }
+};
+
 /// Indices of the first point in each voxel of size `voxel_size_m`, in input order.
 std::vector<int> voxelDownsample(const std::vector<Vec3>& points, double voxel_size_m);
 
@@ -38,6 +58,8 @@ class VoxelMap {
   /// Drops voxels last seen more than lifetime_scans - 1 scans before `scan_index`.
   void prune(std::int64_t scan_index);
   std::vector<Vec3> points() const;
+  /// The moments of every point that fell into each voxel, in the order of points().
+  std::vector<PointMoments> moments() const;
   std::size_t size() const { return voxels_.size(); }
   bool empty() const { return voxels_.empty(); }
   void clear() { voxels_.clear(); }
@@ -47,6 +69,7 @@ class VoxelMap {
   struct Voxel {
     Vec3 point;
     std::int64_t last_seen;
+    PointMoments moments;
   };
   double voxel_size_m_;
   int lifetime_scans_;

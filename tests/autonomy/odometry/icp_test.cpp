@@ -32,7 +32,6 @@ std::vector<IcpPoint> asScan(const std::vector<Vec3>& world, const SE3& T_world_
 void expectRecovers(const std::vector<Vec3>& map_world, const std::vector<Vec3>& scan_world,
                     const SE3& T_true, Rng& rng, double trans_perturb, double rot_perturb,
                     bool planar, const char* what) {
-  const KdTree<3> tree(map_world);
   const auto scan = asScan(scan_world, T_true);
   IcpConfig cfg;
   cfg.max_iterations = 40;
@@ -48,7 +47,7 @@ void expectRecovers(const std::vector<Vec3>& map_world, const std::vector<Vec3>&
       d(4) = rng.uniform(-rot_perturb, rot_perturb) * 0.5;
     }
     const TrajectoryState guess{Time{}, T_true * SE3::exp(d), Vec6::Zero()};
-    const IcpResult r = solveIcp(scan, tree, guess, IcpPriors{}, cfg);
+    const IcpResult r = solveIcp(scan, map_world, guess, IcpPriors{}, cfg);
     EXPECT_EQ(r.status, IcpStatus::kConverged) << what << " start " << s;
     EXPECT_GT(r.matched_ratio, 0.95) << what;
     const PoseError e = poseError(r.state.T_world_robot, T_true);
@@ -123,10 +122,10 @@ TEST(ContinuousIcp, RecoversSe3OffsetsForwardAndInverse) {
 }
 
 TEST(ContinuousIcp, TooFewMatchesIsReportedNotThrown) {
-  const KdTree<3> tree(std::vector<Vec3>{Vec3(100, 100, 0)});
+  const std::vector<Vec3> map{Vec3(100, 100, 0)};
   std::vector<IcpPoint> scan{{Vec3(1, 0, 0), Time{}}, {Vec3(0, 1, 0), Time{}}};
   const TrajectoryState guess{Time{}, SE3::fromXyYaw(1, 2, 0.3), Vec6::Zero()};
-  const IcpResult r = solveIcp(scan, tree, guess, IcpPriors{}, IcpConfig{});
+  const IcpResult r = solveIcp(scan, map, guess, IcpPriors{}, IcpConfig{});
   EXPECT_EQ(r.status, IcpStatus::kTooFewMatches);
   EXPECT_EQ(r.matched, 0);
   EXPECT_LT((r.state.T_world_robot.inverse() * guess.T_world_robot).log().norm(), 1e-15);
@@ -175,7 +174,7 @@ TEST(ContinuousIcp, MotionCompensationUndoesRotationShear) {
   const double rms_sheared = rmsToMap(scan_one_time, truth_state);
   const double rms_compensated = rmsToMap(scan, truth_state);
 
-  const IcpResult r = solveIcp(scan, tree, guess, priors, IcpConfig{});
+  const IcpResult r = solveIcp(scan, map_world, guess, priors, IcpConfig{});
   EXPECT_EQ(r.status, IcpStatus::kConverged);
   const PoseError e = poseError(r.state.T_world_robot, truth_state.T_world_robot);
   const double rms_solved = rmsToMap(scan, r.state);

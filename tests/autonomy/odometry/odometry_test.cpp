@@ -139,6 +139,93 @@ TEST(RadarGyroOdometry, TracksASlalomWithAndWithoutGyro) {
   }
 }
 
+// Straight along a corridor at 1 m/s: walls 3 m to the left and 6 m to the right, posts, a wall
+// across the far end. A radar samples each wall at its azimuths, so consecutive scans sample the
+// walls at the same bearings, not at the same places: point-to-point pairing along the walls pulls
+// each scan back towards the previous pose and the distance comes out short.
+struct StraightRun {
+  double length_true_m = 0.0, length_est_m = 0.0, lateral_m = 0.0, yaw_deg = 0.0;
+  double final_bias_radps = 0.0, final_bias_sigma = 0.0;
+};
+StraightRun runCorridor(const OdometryConfig& cfg, int scans, double gyro_bias_radps = 0.0,
+                        double yaw_rate = 0.0) {
+  eval::SyntheticScene scene;
+  scene.segments = {{{-20, 3}, {80, 3}}, {{-20, -6}, {80, -6}}, {{60, -6}, {60, 3}}};
+  for (int i = 0; i < 12; ++i) scene.circles.push_back({Vec2(-5.0 + 6.0 * i, 1.5 - 0.4 * i), 0.2});
+  const SE3 T_robot_radar(SO3(), Vec3(0.0, 0.0, 1.2));
+  // From rest, 0.5 m/s^2 to 1 m/s (as a teach starts), then 1 m/s; arc length s(t).
+  auto truth = [yaw_rate](Time t) {
+    const double ts = t.seconds();
+    const double s = ts < 2.0 ? 0.25 * ts * ts : ts - 1.0;
+    Vec6 xi;
+    xi << s, 0, 0, 0, 0, yaw_rate * s;
+    return SE3::exp(xi);
+  };
+  eval::ScanSpec spec;
+  RadarGyroOdometry odo(cfg);
+  Time next_gyro{};
+  std::vector<SE3> est, gt;
+  for (int i = 0; i < scans; ++i) {
+    const Time start = Time::fromMillis(250 * i), stamp = spec.scanStamp(start);
+    for (; next_gyro <= start + Time::fromMillis(250); next_gyro += Time::fromMillis(10))
+      odo.onGyro({next_gyro, Vec3(0, 0, yaw_rate + gyro_bias_radps)});
+    const PointCloud cloud = eval::renderPointScan(
+        scene, [&](Time t) { return truth(t) * T_robot_radar; }, start, spec);
+    const OdometryResult r = odo.onRadar(cloud, stamp);
+    EXPECT_TRUE(r.accepted()) << i;
+    est.push_back(r.T_world_robot);
+    gt.push_back(truth(stamp));
+  }
+  // The length after the first 4 s: from rest the first map is one scan, whose samples do not
+  // show the walls' lines yet (see IcpMap), and those first scans come out short.
+  StraightRun out;
+  for (std::size_t i = 17; i < est.size(); ++i) {
+    out.length_true_m += (gt[i].translation() - gt[i - 1].translation()).norm();
+    out.length_est_m += (est[i].translation() - est[i - 1].translation()).norm();
+  }
+  const SE3 rel =
+      (gt.front().inverse() * gt.back()).inverse() * (est.front().inverse() * est.back());
+  out.lateral_m = rel.translation().y();
+  out.yaw_deg = rel.rotation().log().z() / kDeg;
+  out.final_bias_radps = odo.gyroBias();
+  out.final_bias_sigma = std::sqrt(odo.gyroBiasVariance());
+  return out;
+}
+
+TEST(RadarGyroOdometry, CorridorLengthIsRecoveredWithPointToLineResiduals) {
+  OdometryConfig p2l = robotConfig(true);
+  p2l.T_robot_radar = SE3(SO3(), Vec3(0.0, 0.0, 1.2));
+  OdometryConfig p2p = p2l;
+  p2p.icp.line_radius_m = 0.0;
+  const StraightRun a = runCorridor(p2l, 81), b = runCorridor(p2p, 81);
+  std::printf("corridor %.2f m: point-to-line %.3f m (%+.2f%%), point-to-point %.3f m (%+.2f%%)\n",
+              a.length_true_m, a.length_est_m, 100.0 * (a.length_est_m / a.length_true_m - 1.0),
+              b.length_est_m, 100.0 * (b.length_est_m / b.length_true_m - 1.0));
+  EXPECT_NEAR(a.length_est_m / a.length_true_m, 1.0, 0.003);
+  EXPECT_LT(b.length_est_m / b.length_true_m, 0.99);  // the bias the projection removes
+}
+
+// A gyro with a constant yaw-rate bias of 0.03 deg/s down the corridor: the bias is estimated
+// from the radar, so heading does not drift at the full bias rate.
+TEST(RadarGyroOdometry, GyroBiasIsEstimated) {
+  const double bias = 5e-4;
+  OdometryConfig with = robotConfig(true);
+  with.T_robot_radar = SE3(SO3(), Vec3(0.0, 0.0, 1.2));
+  OdometryConfig without = with;
+  without.estimate_gyro_bias = false;
+  const StraightRun a = runCorridor(with, 181, bias, 0.0), b = runCorridor(without, 181, bias, 0.0);
+  std::printf("gyro bias %.1e rad/s over 45 s: estimated %.2e +- %.1e rad/s, yaw error %.4f deg"
+              " (%.4f deg without the estimate)\n",
+              bias, a.final_bias_radps, a.final_bias_sigma, a.yaw_deg, b.yaw_deg);
+  // Two walls along the travel see rotation only weakly: per scan the radar tells the bias to
+  // about 0.015 rad/s, so 45 s bring the estimate most of the way, not all of it.
+  EXPECT_GT(a.final_bias_radps, 0.5 * bias);
+  EXPECT_LT(a.final_bias_radps, 1.3 * bias);
+  EXPECT_LT(std::abs(a.yaw_deg), 0.6 * std::abs(b.yaw_deg));
+  EXPECT_GT(std::abs(b.yaw_deg), 0.8 * bias * 44.0 / kDeg);  // without: the bias integrates
+  EXPECT_NEAR(b.final_bias_radps, 0.0, 1e-15);
+}
+
 TEST(RadarGyroOdometry, FailedScanIsReportedAndEstimatorContinues) {
   const RunResult r = run(robotConfig(true), 21, 10);
   report("dropped", r);
