@@ -12,9 +12,22 @@ add_custom_target(rtr_version_stamp
 file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
 rtr_add_library(rtr_tools_eval SOURCES ${eval_sources} DEPS rtr_autonomy_common)
 
+# Parameter sweeps: the plan (YAML through sim::YamlReader), the process runner, the merge.
+file(GLOB sweep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+rtr_add_library(rtr_tools_sweep SOURCES ${sweep_sources} DEPS rtr_sim nlohmann_json::nlohmann_json)
+
+# Headless OpenGL rendering of worlds and runs (EGL surfaceless, OpenGL ES 3): `rtr render`.
+file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+rtr_add_library(rtr_render SOURCES ${render_sources}
+  DEPS rtr_sim ${OpenCV_LIBS} PkgConfig::EGL PkgConfig::GLESV2)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rtr ${cli_sources} ${version_cpp})
 add_dependencies(rtr rtr_version_stamp)
-target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_tools_eval CLI11::CLI11
-  nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_link_libraries(rtr PRIVATE rtr_build_options rtr_sim rtr_render rtr_tools_eval rtr_tools_sweep
+  CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 set_target_properties(rtr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# `rtr report` runs tools/report/report.py from this source tree. Defined for that one file only: a
+# worktree-specific define on every file would defeat the compiler cache shared between checkouts.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/report.cpp PROPERTIES
+  COMPILE_DEFINITIONS RTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
