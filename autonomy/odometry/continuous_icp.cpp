@@ -126,23 +126,41 @@ struct Linearization {
   int matched = 0;
 };
 
-// Eq. (10)-(11) terms at the current estimate (x, b).
-Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
-                        const TrajectoryState& x, double b, const IcpPriors& priors,
-                        const IcpConfig& cfg, double pairing_m) {
-  Linearization lin;
+// The point terms of one azimuth (one GP pose): J_j = P_j Je_j J_pose shares J_pose (6 x 12), so
+// the sums of eq. (11) are taken over the 6 pose unknowns, H6 = sum w Je^T P Je (P^T P = P), and
+// mapped to the 12 state unknowns once per azimuth: H += J_pose^T H6 J_pose.
+struct PoseBlock {
+  Mat6 H = Mat6::Zero();
+  Vec6 g = Vec6::Zero();
+  bool empty = true;
+  void flush(const GpPose<12>& pose, Eigen::Ref<Mat12> H12, Eigen::Ref<Vec12> g12) {
+    if (empty) return;
+    H12.noalias() += pose.J.transpose() * (H * pose.J);
+    g12.noalias() += pose.J.transpose() * g;
+    H.setZero();
+    g.setZero();
+    empty = true;
+  }
+};
+
+// Eq. (9)-(10) point terms at the current estimate x (Cauchy IRLS weights).
+void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map,
+                   const TrajectoryState& x, const TrajectoryState* previous,
+                   const IcpConfig& cfg, double pairing_m, Linearization& lin) {
   const CauchyLoss loss(cfg.cauchy_k);
   const double inv_s2 = 1.0 / (cfg.point_sigma_m * cfg.point_sigma_m);
-  const ScanTrajectory trajectory(x, priors.previous);
+  const ScanTrajectory trajectory(x, previous);
   const KdTree<3>& tree = map.tree();
+  auto H = lin.H.topLeftCorner<12, 12>();
+  auto g = lin.g.head<12>();
   GpPose<12> pose;
   Time pose_stamp{-1};
   bool have_pose = false;
+  PoseBlock block;
   Eigen::Matrix<double, 3, 6> Je;
-  auto H = lin.H.topLeftCorner<12, 12>();
-  auto g = lin.g.head<12>();
   for (const IcpPoint& pt : points) {
     if (!have_pose || pt.stamp != pose_stamp) {  // points of one azimuth share their pose
+      if (have_pose) block.flush(pose, H, g);
       pose = trajectory.poseAt(pt.stamp);
       pose_stamp = pt.stamp;
       have_pose = true;
@@ -154,12 +172,24 @@ Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
     const Vec3 e = P * pointError(tree.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
     const double u = e.squaredNorm() * inv_s2;
     const double w = inv_s2 * loss.weight(u);  // IRLS weight of the Cauchy loss, eq. (10)
-    const Eigen::Matrix<double, 3, 12> J = P * Je * pose.J;
-    H.noalias() += w * J.transpose() * J;
-    g.noalias() += w * J.transpose() * e;
+    const Eigen::Matrix<double, 3, 6> PJe = P * Je;
+    block.H.noalias() += w * PJe.transpose() * PJe;
+    block.g.noalias() += w * PJe.transpose() * e;
+    block.empty = false;
     lin.cost += loss.cost(u);
     ++lin.matched;
   }
+  if (have_pose) block.flush(pose, H, g);
+}
+
+// Eq. (10)-(11) terms at the current estimate (x, b).
+Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
+                        const TrajectoryState& x, double b, const IcpPriors& priors,
+                        const IcpConfig& cfg, double pairing_m) {
+  Linearization lin;
+  addPointTerms(points, map, x, priors.previous, cfg, pairing_m, lin);
+  auto H = lin.H.topLeftCorner<12, 12>();
+  auto g = lin.g.head<12>();
   if (priors.previous != nullptr) {
     const PriorError p = wnoaPriorError(*priors.previous, x);
     const double dt = (x.stamp - priors.previous->stamp).seconds();

@@ -1,6 +1,7 @@
 // Continuous-time ICP (eqs. 9-11): known SE(2) and SE(3) offsets recovered from perturbed starts,
 // forward and inverse, on independently sampled surfaces; motion compensation undoing the shear of
-// a scan taken while rotating.
+// a scan taken while rotating; point-to-line residuals removing the bias of pairing samples that
+// sit at different places along a surface.
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -189,6 +190,64 @@ TEST(ContinuousIcp, MotionCompensationUndoesRotationShear) {
   EXPECT_LT(e.translation_m, 0.02);
   EXPECT_LT(e.rotation_deg, 0.05);
   EXPECT_NEAR(r.state.w_robot(5), w(5), 0.02);
+}
+
+// Two walls sampled every 0.5 m for the map and, from the true pose, 0.2 m further along each
+// wall for the scan (what a radar's azimuths do from a new pose). Point-to-point pairing pulls
+// each sample back to the nearest map sample, 0.2 m behind along the wall; point-to-line
+// residuals (eq. (9)) measure only across the walls and recover the pose.
+TEST(ContinuousIcp, PointToLineRemovesTheAlongSurfaceSamplingBias) {
+  std::vector<Vec3> map_world, scan_world;
+  for (int i = 0; i <= 40; ++i) {
+    const double s = -10.0 + 0.5 * i;
+    map_world.emplace_back(s, 6.0, 0.0);   // wall along x
+    map_world.emplace_back(14.0, s, 0.0);  // wall along y, 4 m from the first one's end
+    if (i < 2 || i > 37) continue;  // the scan sees the walls' middles: no sample past an end
+    scan_world.emplace_back(s + 0.2, 6.0, 0.0);
+    scan_world.emplace_back(14.0, s + 0.2, 0.0);
+  }
+  const SE3 T_true = SE3::fromXyYaw(1.0, -0.5, 0.1);
+  const auto scan = asScan(scan_world, T_true);
+  const TrajectoryState guess{Time{}, T_true, Vec6::Zero()};
+  IcpConfig p2l;
+  p2l.max_iterations = 40;
+  IcpConfig p2p = p2l;
+  p2p.line_radius_m = 0.0;
+  const IcpResult a = solveIcp(scan, map_world, guess, IcpPriors{}, p2l);
+  const IcpResult b = solveIcp(scan, map_world, guess, IcpPriors{}, p2p);
+  const PoseError ea = poseError(a.state.T_world_robot, T_true);
+  const PoseError eb = poseError(b.state.T_world_robot, T_true);
+  std::printf("wall sampled 0.2 m apart: point-to-line %.5f m %.5f deg, point-to-point %.4f m\n",
+              ea.translation_m, ea.rotation_deg, eb.translation_m);
+  EXPECT_EQ(a.status, IcpStatus::kConverged);
+  EXPECT_LT(ea.translation_m, 1e-3);
+  EXPECT_LT(ea.rotation_deg, 1e-3);
+  EXPECT_GT(eb.translation_m, 0.1);  // pulled back along both walls
+}
+
+// The lines of IcpMap: a wall is a line, a blob is not, and with moments the line test uses the
+// points a voxel stands for.
+TEST(IcpMap, LineDirectionOnAWallOnly) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 9; ++i) pts.emplace_back(0.25 * i, 0.5 * 0.25 * i, 0.0);  // slope 0.5
+  Rng rng = makeRng(5, "test/icp_map_blob");
+  for (int i = 0; i < 30; ++i)
+    pts.emplace_back(20.0 + rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), 0.0);
+  const IcpMap map(pts, 1.0, 0.1);
+  const Vec3 l = map.lineDirection(4);
+  EXPECT_NEAR(std::abs(l.dot(Vec3(2, 1, 0).normalized())), 1.0, 1e-9);
+  EXPECT_LT((map.projection(4) * Vec3(2, 1, 0)).norm(), 1e-9);
+  EXPECT_EQ(map.lineDirection(20), Vec3::Zero());
+  EXPECT_EQ(map.projection(20), Mat3::Identity());
+  // Two far-apart voxel points alone are no line; their moments say they sample a wall.
+  const std::vector<Vec3> two{Vec3(0, 0, 0), Vec3(0.8, 0, 0)};
+  std::vector<PointMoments> moments(2);
+  for (int k = 0; k < 5; ++k) {
+    moments[0].add(Vec3(0.1 * k, 0.0, 0.0));
+    moments[1].add(Vec3(0.8 + 0.1 * k, 0.0, 0.0));
+  }
+  EXPECT_EQ(IcpMap(two, 1.0, 0.1).lineDirection(0), Vec3::Zero());
+  EXPECT_NEAR(std::abs(IcpMap(two, 1.0, 0.1, moments).lineDirection(0).x()), 1.0, 1e-9);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Every Jacobian of the odometry against central finite differences on seeded random states:
 // the WNOA prior (eq. 2), GP interpolation and extrapolation (eqs. 3-4), the point residual
-// through the GP pose (eq. 9), and the gyro yaw-increment factor (eq. 7).
+// through the GP pose (eq. 9, point-to-point and point-to-line), and the gyro yaw-increment factor
+// (eq. 7) with respect to both poses and to the preintegrated yaw (the gyro bias term).
 #include <gtest/gtest.h>
 
 #include "autonomy/common/random.hpp"
@@ -111,18 +112,23 @@ TEST(Jacobians, PointResidualThroughGpPose) {
       const GpPose<12> pose = poseAtPointTime(x2, &x1, t);
       Eigen::Matrix<double, 3, 6> Je;
       pointError(p_map, p_robot, pose.T_world_robot, &Je);
-      const Eigen::Matrix<double, 3, 12> J = Je * pose.J;
-      Eigen::Matrix<double, 3, 12> fd;
-      for (int k = 0; k < 12; ++k) {
-        Vec12 d = Vec12::Zero();
-        d(k) = kStep;
-        auto err = [&](const Vec12& dd) {
-          return pointError(p_map, p_robot, poseAtPointTime(perturb(x2, dd), &x1, t).T_world_robot,
-                            nullptr);
-        };
-        fd.col(k) = (err(d) - err(-d)) / (2 * kStep);
+      // Point-to-point (P = I) and point-to-line (P = I - l l^T, l a random unit direction).
+      const Vec3 l = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.2, 0.2)).normalized();
+      for (const Mat3& P : {Mat3(Mat3::Identity()), Mat3(Mat3::Identity() - l * l.transpose())}) {
+        const Eigen::Matrix<double, 3, 12> J = P * Je * pose.J;
+        Eigen::Matrix<double, 3, 12> fd;
+        for (int k = 0; k < 12; ++k) {
+          Vec12 d = Vec12::Zero();
+          d(k) = kStep;
+          auto err = [&](const Vec12& dd) {
+            return Vec3(P * pointError(p_map, p_robot,
+                                       poseAtPointTime(perturb(x2, dd), &x1, t).T_world_robot,
+                                       nullptr));
+          };
+          fd.col(k) = (err(d) - err(-d)) / (2 * kStep);
+        }
+        ASSERT_LT(relErr(J, fd), kTol) << s << " dt " << dt;
       }
-      ASSERT_LT(relErr(J, fd), kTol) << s << " dt " << dt;
     }
   }
 }
@@ -144,8 +150,13 @@ TEST(Jacobians, GyroYawIncrement) {
                 yawIncrementError(x1.T_world_robot, x2.T_world_robot * SE3::exp(-d), dpsi).error) /
                (2 * kStep);
     }
+    const double fd_dpsi =
+        (yawIncrementError(x1.T_world_robot, x2.T_world_robot, dpsi + kStep).error -
+         yawIncrementError(x1.T_world_robot, x2.T_world_robot, dpsi - kStep).error) /
+        (2 * kStep);
     ASSERT_LT(relErr(y.J_T1, fd1), kTol) << s;
     ASSERT_LT(relErr(y.J_T2, fd2), kTol) << s;
+    ASSERT_NEAR(y.J_dpsi, fd_dpsi, kTol) << s;
   }
 }
 
