@@ -79,11 +79,17 @@ bool addDrift(nlohmann::json& j, const BoreasSequence& seq, const std::vector<st
   j["segment_lengths_m"] = options.lengths_m;
   j["segments"] = d.segments;
   if (d.segments > 0) {
+    const eval::DriftResult d2 =
+        eval::kittiDrift(eval::planarPoses(gt), eval::planarPoses(T_world_radar_est), options);
     j["translational_drift_pct"] = d.translational_drift_pct;
     j["rotational_drift_deg_per_m"] = d.rotational_drift_deg_per_m;
+    j["translational_drift_se2_pct"] = d2.translational_drift_pct;
+    j["rotational_drift_se2_deg_per_m"] = d2.rotational_drift_deg_per_m;
   } else {
     j["translational_drift_pct"] = nullptr;
     j["rotational_drift_deg_per_m"] = nullptr;
+    j["translational_drift_se2_pct"] = nullptr;
+    j["rotational_drift_se2_deg_per_m"] = nullptr;
     std::ostringstream shortest;
     shortest << *std::min_element(options.lengths_m.begin(), options.lengths_m.end());
     std::cerr << command << ": path shorter than " << shortest.str()
@@ -96,8 +102,10 @@ std::string driftLine(const nlohmann::json& j) {
   if (!j.contains("translational_drift_pct") || j["translational_drift_pct"].is_null()) return "";
   std::ostringstream s;
   s << "  translational_drift_pct " << j["translational_drift_pct"].get<double>()
-    << ", rotational_drift_deg_per_m " << j["rotational_drift_deg_per_m"].get<double>() << " over "
-    << j["segments"].get<int>() << " segments of " << j["path_length_m"].get<double>() << " m\n";
+    << ", rotational_drift_deg_per_m " << j["rotational_drift_deg_per_m"].get<double>()
+    << " (SE(2): " << j["translational_drift_se2_pct"].get<double>() << ", "
+    << j["rotational_drift_se2_deg_per_m"].get<double>() << ") over " << j["segments"].get<int>()
+    << " segments of " << j["path_length_m"].get<double>() << " m\n";
   return s.str();
 }
 

@@ -36,4 +36,14 @@ DriftResult kittiDrift(const std::vector<SE3>& gt, const std::vector<SE3>& est,
   return out;
 }
 
+std::vector<SE3> planarPoses(const std::vector<SE3>& poses) {
+  std::vector<SE3> out;
+  out.reserve(poses.size());
+  for (const SE3& T : poses) {
+    const Mat3 R = T.rotation().matrix();
+    out.push_back(SE3::fromXyYaw(T.translation().x(), T.translation().y(), std::atan2(R(1, 0), R(0, 0))));
+  }
+  return out;
+}
+
 }  // namespace rtr::eval

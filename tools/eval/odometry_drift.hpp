@@ -25,4 +25,9 @@ struct DriftResult {
 DriftResult kittiDrift(const std::vector<SE3>& gt, const std::vector<SE3>& est,
                        const DriftOptions& options = {});
 
+/// The SE(2) part of each pose (x, y and the heading of its x axis, z = 0): the Boreas 2-D radar
+/// benchmark (pyboreas `eval/odometry.py --radar`) takes the drift of planar poses, since a 2-D
+/// scanning radar does not observe height, roll or pitch. kittiDrift(planar(gt), planar(est)).
+std::vector<SE3> planarPoses(const std::vector<SE3>& poses);
+
 }  // namespace rtr::eval

@@ -1,6 +1,7 @@
 // KITTI-style drift on synthetic trajectories with a known drift: a 1% scale error gives exactly
 // 1% translational drift; a heading error growing 0.01 deg per metre gives 0.01 deg/m rotational
-// drift (and the translational drift its chord predicts); a perfect estimate gives zero.
+// drift (and the translational drift its chord predicts); a perfect estimate gives zero; the
+// planar (SE(2)) drift ignores the pitch and height a 2-D radar cannot see.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,6 +83,27 @@ TEST(KittiDrift, ShortTrajectoryHasNoSegment) {
   for (int k = 0; k < 50; ++k) gt.push_back(SE3::fromXyYaw(k, 0, 0));
   EXPECT_EQ(kittiDrift(gt, gt).segments, 0);
   EXPECT_THROW(kittiDrift(gt, std::vector<SE3>(3)), std::invalid_argument);
+}
+
+// A robot pitching by up to 2 degrees in potholes on flat ground against a planar estimate of
+// the same horizontal motion: in SE(3) each segment start's pitch tilts the whole segment (about
+// L sin(pitch) of height error), in SE(2) there is no drift.
+TEST(KittiDrift, PlanarDriftIgnoresPitchAndHeight) {
+  const auto flat = groundTruth();
+  std::vector<SE3> gt;
+  for (std::size_t k = 0; k < flat.size(); ++k) {
+    const double pitch = 2.0 * kDeg * std::sin(0.7 * static_cast<double>(k));
+    gt.emplace_back(flat[k].rotation() * SO3::exp(Vec3(0, pitch, 0)), flat[k].translation());
+  }
+  const DriftResult d3 = kittiDrift(gt, flat);
+  const DriftResult d2 = kittiDrift(planarPoses(gt), planarPoses(flat));
+  EXPECT_GT(d3.translational_drift_pct, 1.0);
+  EXPECT_LT(d2.translational_drift_pct, 1e-6);
+  EXPECT_LT(d2.rotational_drift_deg_per_m, 1e-9);
+  const SE3 P = planarPoses({SE3(SO3::exp(Vec3(0.1, -0.2, 0.7)), Vec3(1, 2, 3))}).front();
+  EXPECT_NEAR(P.translation().z(), 0.0, 1e-15);
+  EXPECT_NEAR(std::abs(P.rotation().log().z()), 0.7, 0.05);  // the heading, roll and pitch gone
+  EXPECT_NEAR(P.rotation().log().head<2>().norm(), 0.0, 1e-12);
 }
 
 }  // namespace
