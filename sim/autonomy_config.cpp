@@ -31,6 +31,10 @@ void readOdometry(const YamlReader& r, odometry::OdometryConfig& c) {
   RTR_READ(r, c, use_gyro);
   RTR_READ(r, c, gyro_variance_rad2);
   RTR_READ(r, c, gyro_rate_variance);
+  RTR_READ(r, c, gyro_rate_in_scan);
+  RTR_READ(r, c, estimate_gyro_bias);
+  RTR_READ(r, c, gyro_bias_sigma_radps);
+  RTR_READ(r, c, gyro_bias_walk_radps_per_sqrt_s);
   RTR_READ(r, c, map_voxel_m);
   RTR_READ(r, c, map_lifetime_scans);
   RTR_READ(r, c, scan_voxel_m);
@@ -40,6 +44,8 @@ void readOdometry(const YamlReader& r, odometry::OdometryConfig& c) {
     RTR_READ(*icp, c.icp, final_pairing_m);
     RTR_READ(*icp, c.icp, cauchy_k);
     RTR_READ(*icp, c.icp, point_sigma_m);
+    RTR_READ(*icp, c.icp, line_radius_m);
+    RTR_READ(*icp, c.icp, line_eigen_ratio);
   }
   r.validate(c);
 }
