@@ -1,6 +1,9 @@
 #include "sim/session.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -33,6 +36,18 @@ constexpr double kStuckTimeS = 60.0;
 
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// CPU time of the whole process so far (s, all threads).
+double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+/// Resident set size now (MiB) from /proc/self/statm (Linux); 0 where it cannot be read.
+double residentMib() {
+  std::ifstream statm("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0.0;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+         (1024.0 * 1024.0);
 }
 
 /// Seed of a phase's models: the teach keeps the scenario seed (its sensors match `rtr dataset`),
@@ -74,6 +89,11 @@ struct EstimateRow {
 struct CommandRow {
   double t_s, v, w;
   Driver driver;
+};
+/// The controller's own view at one solve: where it believed the robot was against the path.
+struct MpcRow {
+  double t_s, lateral_m, remaining_m;
+  std::string status;
 };
 
 /// Records one phase as it happens: truth at 10 Hz, GPS fixes, commands, each with the driver.
@@ -156,6 +176,7 @@ class RepeatCommander : public CommandSource {
   bool completed() const { return completed_; }
   const std::string& outcome() const { return outcome_; }
   std::vector<EstimateRow> estimates;
+  std::vector<MpcRow> solves;
 
  private:
   VelocityCommand pilotAll(Time t) {
@@ -179,6 +200,7 @@ class RepeatCommander : public CommandSource {
       driver_ = Driver::kNavigator;
     }
     VelocityCommand c = nav_.command(t);
+    logSolve(t);
     const navigation::NavigatorStatus& st = nav_.status();
     if (st.state == NavigatorState::kHalted) {
       ++interventions_;
@@ -216,6 +238,13 @@ class RepeatCommander : public CommandSource {
       done_ = true;
     }
     return cmd;
+  }
+
+  void logSolve(Time t) {
+    const auto& r = nav_.lastMpc();
+    if (!r || r->command.stamp != t) return;  // no solve at this tick (no localization yet)
+    solves.push_back({t.seconds(), r->lateral_error_m, r->remaining_m,
+                      std::string(control::toString(r->status))});
   }
 
   void logLocalization() {
@@ -432,6 +461,16 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
     }
     checkWritten(out, f);
   }
+  if (!driver.solves.empty()) {
+    const fs::path f = dir / "mpc.csv";
+    std::ofstream out = openCsv(f, "t_s,mpc_lateral_m,remaining_m,status");
+    for (const MpcRow& r : driver.solves) {
+      std::snprintf(line, sizeof line, "%.2f,%.4f,%.3f,%s\n", r.t_s, r.lateral_m, r.remaining_m,
+                    r.status.c_str());
+      out << line;
+    }
+    checkWritten(out, f);
+  }
   {
     const fs::path f = dir / "commands.csv";
     std::ofstream out = openCsv(f, "t_s,v_mps,w_radps,driver");
@@ -559,6 +598,7 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
     for (int i = 0; i < phase.repeat_count; ++i) {
       ++k;
       const auto phase_start = Clock::now();
+      const double phase_cpu_start = processCpuSeconds();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
       // A world fault (moved objects, obstacles, ice) changes the world after the teach.
       std::shared_ptr<SimWorld> repeat_world = world;
@@ -622,6 +662,8 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       score.label = phase.label;
       score.sim_time_s = r.sim_time.seconds();
       score.wall_time_s = secondsSince(phase_start);
+      score.cpu_time_s = processCpuSeconds() - phase_cpu_start;
+      score.resident_mib = residentMib();
       session.repeats.push_back(std::move(score));
     }
   }
