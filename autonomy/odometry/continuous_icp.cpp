@@ -144,9 +144,9 @@ struct PoseBlock {
 };
 
 // Eq. (9)-(10) point terms at the current estimate x (Cauchy IRLS weights).
-void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map,
-                   const TrajectoryState& x, const TrajectoryState* previous,
-                   const IcpConfig& cfg, double pairing_m, Linearization& lin) {
+void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const TrajectoryState& x,
+                   const TrajectoryState* previous, const IcpConfig& cfg, double pairing_m,
+                   Linearization& lin) {
   const CauchyLoss loss(cfg.cauchy_k);
   const double inv_s2 = 1.0 / (cfg.point_sigma_m * cfg.point_sigma_m);
   const ScanTrajectory trajectory(x, previous);
@@ -199,8 +199,8 @@ Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
     lin.cost += 0.5 * p.error.dot(Qinv * p.error);
     if (priors.gyro_dpsi_rad) {
       // Eq. (7) on the bias-corrected increment dpsi - b dt: de/db = -dt de/d(dpsi).
-      const YawIncrementError y = yawIncrementError(priors.previous->T_world_robot,
-                                                    x.T_world_robot, *priors.gyro_dpsi_rad - b * dt);
+      const YawIncrementError y = yawIncrementError(priors.previous->T_world_robot, x.T_world_robot,
+                                                    *priors.gyro_dpsi_rad - b * dt);
       const double inv_var = 1.0 / priors.gyro_variance_rad2;
       Vec13 J = Vec13::Zero();
       J.head<6>() = y.J_T2.transpose();
@@ -235,8 +235,8 @@ Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
 
 IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,
                    const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
-  return solveIcp(points, IcpMap(map_world, cfg.line_radius_m, cfg.line_eigen_ratio), guess,
-                  priors, cfg);
+  return solveIcp(points, IcpMap(map_world, cfg.line_radius_m, cfg.line_eigen_ratio), guess, priors,
+                  cfg);
 }
 
 IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,

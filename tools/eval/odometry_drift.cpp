@@ -41,7 +41,8 @@ std::vector<SE3> planarPoses(const std::vector<SE3>& poses) {
   out.reserve(poses.size());
   for (const SE3& T : poses) {
     const Mat3 R = T.rotation().matrix();
-    out.push_back(SE3::fromXyYaw(T.translation().x(), T.translation().y(), std::atan2(R(1, 0), R(0, 0))));
+    out.push_back(
+        SE3::fromXyYaw(T.translation().x(), T.translation().y(), std::atan2(R(1, 0), R(0, 0))));
   }
   return out;
 }

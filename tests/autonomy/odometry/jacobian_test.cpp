@@ -113,7 +113,8 @@ TEST(Jacobians, PointResidualThroughGpPose) {
       Eigen::Matrix<double, 3, 6> Je;
       pointError(p_map, p_robot, pose.T_world_robot, &Je);
       // Point-to-point (P = I) and point-to-line (P = I - l l^T, l a random unit direction).
-      const Vec3 l = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.2, 0.2)).normalized();
+      const Vec3 l =
+          Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.2, 0.2)).normalized();
       for (const Mat3& P : {Mat3(Mat3::Identity()), Mat3(Mat3::Identity() - l * l.transpose())}) {
         const Eigen::Matrix<double, 3, 12> J = P * Je * pose.J;
         Eigen::Matrix<double, 3, 12> fd;

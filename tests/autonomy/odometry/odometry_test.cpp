@@ -214,9 +214,10 @@ TEST(RadarGyroOdometry, GyroBiasIsEstimated) {
   OdometryConfig without = with;
   without.estimate_gyro_bias = false;
   const StraightRun a = runCorridor(with, 181, bias, 0.0), b = runCorridor(without, 181, bias, 0.0);
-  std::printf("gyro bias %.1e rad/s over 45 s: estimated %.2e +- %.1e rad/s, yaw error %.4f deg"
-              " (%.4f deg without the estimate)\n",
-              bias, a.final_bias_radps, a.final_bias_sigma, a.yaw_deg, b.yaw_deg);
+  std::printf(
+      "gyro bias %.1e rad/s over 45 s: estimated %.2e +- %.1e rad/s, yaw error %.4f deg"
+      " (%.4f deg without the estimate)\n",
+      bias, a.final_bias_radps, a.final_bias_sigma, a.yaw_deg, b.yaw_deg);
   // Two walls along the travel see rotation only weakly: per scan the radar tells the bias to
   // about 0.015 rad/s, so 45 s bring the estimate most of the way, not all of it.
   EXPECT_GT(a.final_bias_radps, 0.5 * bias);
