@@ -3,6 +3,8 @@
 #include <tiny_obj_loader.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
@@ -102,12 +104,45 @@ void readRoute(const YamlReader& r, worlds::RouteSpec& s) {
   r.validate(s);
 }
 
-/// Heightmap: a 16-bit single-channel image; row 0 is the north edge (image up = +y), column 0 the
-/// west edge; height = offset_m + scale_m * pixel value.
+/// Heightmap files larger than this are refused before reading (a 4096 x 4096 16-bit PNG is at
+/// most 32 MB even uncompressed).
+constexpr std::uintmax_t kMaxHeightmapFileBytes = 256u << 20;
+
+/// Heightmap: a 16-bit single-channel PNG; row 0 is the north edge (image up = +y), column 0 the
+/// west edge; height = offset_m + scale_m * pixel value. The size in the PNG header is checked
+/// against the terrain limit before the image is decoded, so a file claiming 10^5 x 10^5 pixels
+/// is refused without allocating them.
 worlds::HeightmapData readHeightmap(const YamlReader& r, const fs::path& dir) {
   const fs::path file = dir / r.require<std::string>("file");
-  if (!fs::exists(file)) r.fail("file", "heightmap file not found: " + file.string());
-  const cv::Mat img = cv::imread(file.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) r.fail("file", "heightmap file not found: " + file.string());
+  const std::uintmax_t file_bytes = fs::file_size(file, ec);
+  if (ec || file_bytes > kMaxHeightmapFileBytes) {
+    r.fail("file", "the heightmap file is larger than 256 MB: " + file.string());
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 24 || !std::equal(std::begin(kPngSignature), std::end(kPngSignature), bytes.begin()) ||
+      std::string(bytes.begin() + 12, bytes.begin() + 16) != "IHDR") {
+    r.fail("file", "cannot read the heightmap image (not a PNG file) " + file.string());
+  }
+  auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
+           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
+  };
+  const std::uint32_t width = be32(16), height = be32(20);
+  if (static_cast<double>(width) * height > worlds::limits::kMaxTerrainCells || width > 65535 || height > 65535) {
+    r.fail("file", "the heightmap is " + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels; at most " + std::to_string(static_cast<long>(worlds::limits::kMaxTerrainCells)) +
+                       " pixels: " + file.string());
+  }
+  cv::Mat img;
+  try {
+    img = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    r.fail("file", "cannot read the heightmap image " + file.string() + ": " + e.what());
+  }
   if (img.empty()) r.fail("file", "cannot read the heightmap image " + file.string());
   if (img.depth() != CV_16U || img.channels() != 1) {
     r.fail("file", "the heightmap must be a 16-bit single-channel image: " + file.string());
@@ -116,8 +151,8 @@ worlds::HeightmapData readHeightmap(const YamlReader& r, const fs::path& dir) {
   h.origin = readVec2(r, "origin", h.origin);
   r.read("cell_m", h.cell_m, Range<double>::greaterThan(0.0));
   double scale = 0.001, offset = 0.0;  // default 1 mm per count: 65 m of relief
-  r.read("scale_m", scale);
-  r.read("offset_m", offset);
+  r.read("scale_m", scale, Range<double>::between(-1.0, 1.0));
+  r.read("offset_m", offset, Range<double>::between(-1e4, 1e4));
   h.nx = img.cols;
   h.ny = img.rows;
   h.heights.resize(static_cast<std::size_t>(h.nx) * h.ny);
@@ -274,8 +309,8 @@ void readMeshes(const YamlReader& root, const fs::path& dir, WorldSpec& spec) {
     double yaw_deg = 0.0, scale = 1.0;
     bool y_up = false;
     if (r.read("position", position) && position.size() != 3) r.fail("position", "expected [x, y, z]");
-    r.read("yaw_deg", yaw_deg);
-    r.read("scale", scale, Range<double>::greaterThan(0.0));
+    r.read("yaw_deg", yaw_deg, Range<double>::between(-3600.0, 3600.0));
+    r.read("scale", scale, Range<double>{0.0, 1e4, true});
     r.read("y_up", y_up);
     r.read("on_ground", m.on_ground);
     tinyobj::ObjReaderConfig config;

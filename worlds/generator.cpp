@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <string>
@@ -72,6 +73,7 @@ class Builder {
   }
 
   const Centerline& line() const { return line_; }
+  const Eigen::AlignedBox2d& bounds() const { return world_.bounds; }
   Occupancy& occupancy() { return occ_; }
   double halfWidth() const { return half_width_; }
 
@@ -341,7 +343,12 @@ void buildScatter(Builder& b, const ObjectGroupSpec& g, Rng& rng) {
     }
   }
   const auto target = static_cast<std::size_t>(g.density_per_100m2 * area / 100.0);
-  GridIndex spacing(box, std::max(1.0, g.min_spacing_m));
+  // The spacing grid covers the part of the region inside the world, in at most ~1024 x 1024
+  // cells (a polygon may reach far beyond the terrain). Points outside fall into the border cells,
+  // so no neighbour is missed; the grid only selects candidates for the exact distance test.
+  const Eigen::AlignedBox2d grid_box = box.intersection(b.bounds());
+  const double grid_cell = std::max({1.0, g.min_spacing_m, grid_box.isEmpty() ? 1.0 : grid_box.sizes().maxCoeff() / 1024.0});
+  GridIndex spacing(grid_box.isEmpty() ? b.bounds() : grid_box, grid_cell);
   std::vector<Vec2> placed;
   for (std::size_t attempt = 0; attempt < 4 * target && placed.size() < target; ++attempt) {
     Vec2 p;
@@ -383,7 +390,113 @@ Eigen::AlignedBox2d worldArea(const WorldSpec& spec, const Centerline& line) {
 
 std::string indexed(const char* part, std::size_t k) { return std::string("worlds/") + part + "/" + std::to_string(k); }
 
+std::string count(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+double polylineLength(const std::vector<Vec2>& p) {
+  double L = 0.0;
+  for (std::size_t k = 1; k < p.size(); ++k) L += (p[k] - p[k - 1]).norm();
+  return L;
+}
+
+/// Cells of a w x h metre box on a grid of `cell` metres, as the loops visit them (inclusive ends).
+double boxCells(const Vec2& size, double cell) {
+  return (std::max(0.0, size.x()) / cell + 2.0) * (std::max(0.0, size.y()) / cell + 2.0);
+}
+
+GenerationCost costOf(const WorldSpec& spec, const Centerline& line) {
+  using namespace limits;
+  GenerationCost c;
+  c.route_points = line.points().size();
+  const Eigen::AlignedBox2d area = worldArea(spec, line);
+  const bool user = spec.terrain.heightmap.has_value();
+  const Vec2 size = area.sizes();
+  checkConfig(size.maxCoeff() <= kMaxWorldSizeM, user ? "terrain.heightmap" : "terrain.margin_m",
+              "the world would be " + count(size.x()) + " x " + count(size.y()) + " m; at most " +
+                  count(kMaxWorldSizeM) + " m along each axis");
+  const double cell = user ? spec.terrain.heightmap->cell_m : spec.terrain.cell_m;
+  c.terrain_cells = boxCells(size, cell);
+  checkConfig(c.terrain_cells <= kMaxTerrainCells, user ? "terrain.heightmap" : "terrain.cell_m",
+              "the terrain would have " + count(c.terrain_cells) + " cells; at most " + count(kMaxTerrainCells) +
+                  " (use a coarser cell_m or a smaller margin_m)");
+
+  // Rasterising: the track paints a disc of cells around every centreline point, potholes a disc
+  // each, patches test every cell of their bounding box against the polygon (twice when flattened).
+  auto addWork = [&](double work, const std::string& key) {
+    checkConfig(work <= kMaxWork, key, "would take " + count(work) + " raster steps; at most " + count(kMaxWork));
+    c.raster_visits += work;
+  };
+  const TerrainSpec& t = spec.terrain;
+  if (!t.route_material.empty() && t.route_width_m > 0.0) {
+    const double rc = std::ceil(0.5 * t.route_width_m / cell);
+    addWork(static_cast<double>(c.route_points) * (2 * rc + 1) * (2 * rc + 1), "terrain.route_width_m");
+  }
+  for (std::size_t k = 0; k < t.patches.size(); ++k) {
+    const auto& patch = t.patches[k];
+    Eigen::AlignedBox2d box;
+    for (const auto& p : patch.polygon) box.extend(p);
+    const Eigen::AlignedBox2d inside = box.intersection(area);
+    const double cells = inside.isEmpty() ? 0.0 : boxCells(inside.sizes(), cell);
+    addWork(cells * static_cast<double>(patch.polygon.size()) * (patch.flatten ? 2.0 : 1.0),
+            "terrain.patches[" + std::to_string(k) + "]");
+  }
+  if (!user && t.potholes.density_per_100m2 > 0.0) {
+    const double holes = t.potholes.density_per_100m2 * size.prod() / 100.0;
+    const double rc = std::ceil(t.potholes.radius_m.max / cell);
+    addWork(holes * (2 * rc + 1) * (2 * rc + 1), "terrain.potholes.density_per_100m2");
+  }
+
+  // Objects: every slot of a row, every target of a scatter (tried up to 4 times, each try
+  // testing the group's polygon and the paved patches).
+  double paved_corners = 0.0;
+  for (const auto& p : t.patches) paved_corners += p.flatten ? static_cast<double>(p.polygon.size()) : 0.0;
+  for (std::size_t k = 0; k < spec.objects.size(); ++k) {
+    const ObjectGroupSpec& g = spec.objects[k];
+    const std::string key = "objects[" + std::to_string(k) + "]";
+    const double to = g.to_m < 0 ? line.length() : g.to_m;
+    const double sides = g.side == Side::kBoth ? 2.0 : 1.0;
+    double n = 0.0;
+    if (g.layout == ObjectGroupSpec::Layout::kRow) {
+      n = (std::floor(std::max(0.0, to - g.from_m) / g.spacing_m) + 1.0) * sides;
+      checkConfig(n <= kMaxObjects, key + ".spacing_m",
+                  "the row has " + count(n) + " slots; at most " + count(kMaxObjects) + " objects");
+    } else {
+      const double region = g.polygon.empty() ? (to - g.from_m) * (g.offset_m.max - g.offset_m.min) * sides
+                                              : polygonArea(g.polygon);
+      n = g.density_per_100m2 * region / 100.0;
+      checkConfig(n <= kMaxObjects, key + ".density_per_100m2",
+                  "would scatter " + count(n) + " objects; at most " + count(kMaxObjects));
+      addWork(4.0 * n * (static_cast<double>(g.polygon.size()) + paved_corners + 1.0), key);
+    }
+    c.objects += n;
+  }
+  checkConfig(c.objects <= kMaxObjects, "objects",
+              "the groups ask for " + count(c.objects) + " objects; at most " + count(kMaxObjects));
+
+  for (std::size_t k = 0; k < spec.fences.size(); ++k) {
+    const FenceSpec& f = spec.fences[k];
+    const double length = f.points.empty() ? polylineLength(alongRoute(line, f.from_m, f.to_m, f.offset_m, 1.0))
+                                           : polylineLength(f.points);
+    const double posts = length / f.post_spacing_m + static_cast<double>(f.points.size()) + 2.0;
+    checkConfig(posts <= kMaxFencePosts, "fences[" + std::to_string(k) + "].post_spacing_m",
+                "the fence has " + count(posts) + " posts; at most " + count(kMaxFencePosts));
+    c.fence_posts += posts;
+  }
+  for (const GateSpec& g : spec.gates) c.fence_posts += 2.0 * (g.wing_m / FenceSpec{}.post_spacing_m + 2.0);
+  checkConfig(c.fence_posts <= kMaxFencePosts, "fences",
+              "the fences and gate wings have " + count(c.fence_posts) + " posts; at most " + count(kMaxFencePosts));
+  return c;
+}
+
 }  // namespace
+
+GenerationCost checkGenerationCost(const WorldSpec& spec) {
+  spec.validate();
+  return costOf(spec, buildCenterline(spec.route));
+}
 
 WorldDescription generateWorld(const WorldSpec& spec) {
   spec.validate();
@@ -393,6 +506,7 @@ WorldDescription generateWorld(const WorldSpec& spec) {
   world.materials = spec.materials;
 
   Centerline line = buildCenterline(spec.route);
+  (void)costOf(spec, line);
   const Eigen::AlignedBox2d area = worldArea(spec, line);
   if (spec.terrain.heightmap) {
     for (const Vec2& p : line.points()) {

@@ -13,7 +13,21 @@
 
 namespace rtr::worlds {
 
-/// Throws ConfigError (key = dotted path into the spec) for an invalid spec.
+/// What generating a spec costs, counted before anything large is allocated.
+struct GenerationCost {
+  std::size_t route_points = 0;  ///< Centreline points.
+  double terrain_cells = 0.0;    ///< Heightfield cells.
+  double objects = 0.0;          ///< Objects of every group (scatter targets, row slots).
+  double fence_posts = 0.0;      ///< Posts of every fence and gate wing.
+  double raster_visits = 0.0;    ///< Steps of the track, patch, pothole and scatter loops.
+};
+
+/// Validates `spec` and counts its cost; throws ConfigError naming the key to change when a count
+/// exceeds its limit (worlds::limits in world_spec.hpp). generateWorld does the same first.
+GenerationCost checkGenerationCost(const WorldSpec& spec);
+
+/// Throws ConfigError (key = dotted path into the spec) for an invalid spec, or one beyond the
+/// limits of checkGenerationCost.
 WorldDescription generateWorld(const WorldSpec& spec);
 
 }  // namespace rtr::worlds

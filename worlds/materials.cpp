@@ -128,7 +128,9 @@ std::vector<Material> defaultMaterials() {
 void validateMaterial(const Material& m) {
   checkConfig(!m.name.empty(), "name", "a material needs a name");
   checkConfig(m.backscatter >= 0.0, "backscatter", "must be >= 0 (linear sigma0, m^2/m^2)");
+  checkConfig(m.backscatter <= 1e6, "backscatter", "must be <= 1e6 (and finite)");
   checkConfig(m.incidence_exponent >= 0.0, "incidence_exponent", "must be >= 0");
+  checkConfig(m.incidence_exponent <= 1e3, "incidence_exponent", "must be <= 1000 (and finite)");
   checkConfig(m.transmission >= 0.0 && m.transmission <= 1.0, "transmission",
               "must be within [0, 1] (fraction of power passing one crossing)");
   checkConfig(m.friction >= 0.0 && m.friction <= 2.0, "friction", "must be within [0, 2]");

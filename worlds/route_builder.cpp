@@ -6,6 +6,7 @@
 #include <string>
 
 #include "autonomy/common/config_error.hpp"
+#include "worlds/geometry_2d.hpp"
 
 namespace rtr::worlds {
 namespace {
@@ -130,17 +131,39 @@ Vec2 Centerline::offsetPoint(double s, double offset) const {
 std::optional<std::pair<std::size_t, std::size_t>> findSelfIntersection(const std::vector<Vec2>& p) {
   const std::size_t n = p.size();
   if (n < 4) return std::nullopt;
+  auto boxOf = [&](std::size_t k) {
+    const Vec2& a = p[k];
+    const Vec2& b = p[(k + 1) % n];
+    return Eigen::AlignedBox2d(a.cwiseMin(b), a.cwiseMax(b));
+  };
+  // Segments binned in a grid of about 4 segment lengths (at most 512 x 512 cells), so each
+  // segment is tested against its neighbours only: O(n) for a route, where testing every pair
+  // took minutes for a few thousand control points. The answer is the same as the pairwise
+  // search's: the crossing with the smallest a, and for it the smallest b.
+  Eigen::AlignedBox2d all;
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    all.extend(p[k]);
+    total += (p[(k + 1) % n] - p[k]).norm();
+  }
+  const double cell = std::max({4.0 * total / static_cast<double>(n), all.sizes().maxCoeff() / 512.0, 1e-9});
+  GridIndex grid(all, cell);
+  for (std::size_t k = 0; k < n; ++k) grid.insert(static_cast<int>(k), boxOf(k));
+  std::vector<std::size_t> seen(n, n);  // seen[b] == a: b was tested against a already
   for (std::size_t a = 0; a < n; ++a) {
     const Vec2& a0 = p[a];
     const Vec2& a1 = p[(a + 1) % n];
-    const Eigen::AlignedBox2d box_a(a0.cwiseMin(a1), a0.cwiseMax(a1));
-    for (std::size_t b = a + 2; b < n; ++b) {
-      if (a == 0 && b == n - 1) continue;  // adjacent through the closing segment
-      const Vec2& b0 = p[b];
-      const Vec2& b1 = p[(b + 1) % n];
-      if (!box_a.intersects(Eigen::AlignedBox2d(b0.cwiseMin(b1), b0.cwiseMax(b1)))) continue;
-      if (segmentsCross(a0, a1, b0, b1)) return std::make_pair(a, b);
-    }
+    const Eigen::AlignedBox2d box_a = boxOf(a);
+    std::size_t best = n;
+    grid.forEachNear(box_a.center(), 0.5 * box_a.sizes().maxCoeff(), [&](int item) {
+      const auto b = static_cast<std::size_t>(item);
+      if (b < a + 2 || b >= best || seen[b] == a) return;
+      seen[b] = a;
+      if (a == 0 && b == n - 1) return;  // adjacent through the closing segment
+      if (!box_a.intersects(boxOf(b))) return;
+      if (segmentsCross(a0, a1, p[b], p[(b + 1) % n])) best = b;
+    });
+    if (best < n) return std::make_pair(a, best);
   }
   return std::nullopt;
 }
@@ -157,6 +180,20 @@ Centerline buildCenterline(const RouteSpec& spec) {
     for (auto& p : control) p = centroid + scale * (p - centroid);
   }
   const std::vector<Vec2> dense = sampleSpline(control, kSamplesPerSegment);
+  const double length = closedLength(dense);
+  if (!(length <= limits::kMaxRouteLengthM)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the route centreline is %.0f m long; at most %.0f m", length,
+                  limits::kMaxRouteLengthM);
+    throw ConfigError(spec.length_m > 0.0 ? "length_m" : "points", text);
+  }
+  if (!(length / spec.spacing_m <= limits::kMaxRoutePoints)) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "a %.0f m route at this spacing has %.3g centreline points; at most %.0f", length,
+                  length / spec.spacing_m, limits::kMaxRoutePoints);
+    throw ConfigError("spacing_m", text);
+  }
   if (const auto hit = findSelfIntersection(dense)) {
     const Vec2 where = dense[hit->first];
     char text[160];

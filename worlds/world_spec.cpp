@@ -1,5 +1,7 @@
 #include "worlds/world_spec.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "autonomy/common/config_error.hpp"
@@ -20,8 +22,44 @@ void within(const std::string& prefix, F&& f) {
 
 std::string item(const char* list, std::size_t k) { return std::string(list) + "[" + std::to_string(k) + "]"; }
 
+using namespace limits;
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+/// Finite and within [lo, hi] (lo excluded when `lo_open`); the message names the accepted range.
+void checkRange(double v, const char* key, double lo, bool lo_open, double hi, const char* unit = " m") {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  checkConfig(ok, key, "must be within " + std::string(lo_open ? "(" : "[") + number(lo) + ", " + number(hi) + "]" +
+                           unit + ", got " + number(v));
+}
+
+/// Every point finite and within kMaxCoordinateM, at most kMaxListPoints of them.
+void checkPoints(const std::vector<Eigen::Vector2d>& points, const char* key) {
+  checkConfig(points.size() <= kMaxListPoints, key,
+              "has " + std::to_string(points.size()) + " points; at most " + std::to_string(kMaxListPoints));
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector2d& p = points[k];
+    checkConfig(p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinateM, key,
+                "point " + std::to_string(k) + " (" + number(p.x()) + ", " + number(p.y()) +
+                    ") is not finite or beyond " + number(kMaxCoordinateM) + " m");
+  }
+}
+
 void checkPolygon(const std::vector<Eigen::Vector2d>& polygon, const char* key) {
   checkConfig(polygon.size() >= 3, key, "a polygon needs at least 3 corners");
+  checkPoints(polygon, key);
+}
+
+/// An arclength range along the route: from in [0, kMaxRouteLengthM], to negative (the end) or
+/// in (from, kMaxRouteLengthM].
+void checkArclengths(double from, double to) {
+  checkRange(from, "from_m", 0.0, false, kMaxRouteLengthM);
+  checkConfig(std::isfinite(to) && (to < 0.0 || to > from), "to_m", "must be > from_m (or negative for the end)");
+  checkRange(std::max(to, 0.0), "to_m", 0.0, false, kMaxRouteLengthM);
 }
 
 }  // namespace
@@ -34,19 +72,23 @@ void checkMaterialName(const std::vector<Material>& materials, const std::string
   throw ConfigError(key, "unknown material '" + name + "' (known: " + known + ")");
 }
 
-void Interval::validate(const std::string& key, bool positive) const {
+void Interval::validate(const std::string& key, bool positive, double max_allowed) const {
+  checkConfig(std::isfinite(min) && std::isfinite(max), key, "must be finite");
   checkConfig(min <= max, key, "min must not exceed max");
   checkConfig(positive ? min > 0.0 : min >= 0.0, key, positive ? "must be > 0" : "must be >= 0");
+  checkConfig(max <= max_allowed, key, "must be <= " + number(max_allowed) + " m, got " + number(max));
 }
 
 void RouteSpec::validate() const {
   checkConfig(points.size() >= 4, "points", "a closed route needs at least 4 control points");
+  checkPoints(points, "points");
   checkConfig(length_m >= 0.0, "length_m", "must be >= 0 (0 keeps the control points' scale)");
+  checkRange(length_m, "length_m", 0.0, false, kMaxRouteLengthM);
   checkConfig(spacing_m > 0.0 && spacing_m <= 0.5, "spacing_m",
               "must be within (0, 0.5] m (the route contract allows at most 0.5 m)");
-  checkConfig(robot_width_m > 0.0, "robot_width_m", "must be > 0");
-  checkConfig(max_clearance_m > 0.0, "max_clearance_m", "must be > 0");
-  checkConfig(start_at_m >= 0.0, "start_at_m", "must be >= 0");
+  checkRange(robot_width_m, "robot_width_m", 0.0, true, 20.0);
+  checkRange(max_clearance_m, "max_clearance_m", 0.0, true, 50.0);
+  checkRange(start_at_m, "start_at_m", 0.0, false, kMaxRouteLengthM);
   for (std::size_t k = 0; k < points.size(); ++k) {
     checkConfig((points[k] - points[(k + 1) % points.size()]).norm() > 1e-3, "points",
                 "two consecutive control points coincide (index " + std::to_string(k) + ")");
@@ -60,7 +102,7 @@ void SurfacePatch::validate(const std::vector<Material>& materials) const {
 }
 
 void PotholeSpec::validate() const {
-  checkConfig(density_per_100m2 >= 0.0, "density_per_100m2", "must be >= 0");
+  checkRange(density_per_100m2, "density_per_100m2", 0.0, false, 1e4, " holes per 100 m^2");
   depth_m.validate("depth_m", true);
   radius_m.validate("radius_m", true);
 }
@@ -68,19 +110,28 @@ void PotholeSpec::validate() const {
 void TerrainSpec::validate(const std::vector<Material>& materials) const {
   checkMaterialName(materials, material, "material");
   checkConfig(margin_m >= 0.0, "margin_m", "must be >= 0");
-  checkConfig(cell_m > 0.0 && cell_m <= 0.25, "cell_m", "must be within (0, 0.25] m");
+  checkRange(margin_m, "margin_m", 0.0, false, kMaxSizeM);
+  checkRange(cell_m, "cell_m", 0.01, false, 0.25);
   checkConfig(elevation_m >= 0.0, "elevation_m", "must be >= 0");
-  checkConfig(wavelength_m > 0.0, "wavelength_m", "must be > 0");
+  checkRange(elevation_m, "elevation_m", 0.0, false, kMaxSizeM);
+  checkRange(wavelength_m, "wavelength_m", 1.0, false, 1e6);
   checkConfig(roughness_m >= 0.0, "roughness_m", "must be >= 0");
+  checkRange(roughness_m, "roughness_m", 0.0, false, 100.0);
   within("potholes", [&] { potholes.validate(); });
   for (std::size_t k = 0; k < patches.size(); ++k) {
     within(item("patches", k), [&] { patches[k].validate(materials); });
   }
   if (!route_material.empty()) checkMaterialName(materials, route_material, "route_material");
   checkConfig(route_width_m >= 0.0, "route_width_m", "must be >= 0");
+  checkRange(route_width_m, "route_width_m", 0.0, false, 100.0);
   if (heightmap) {
     checkConfig(heightmap->nx >= 2 && heightmap->ny >= 2, "heightmap", "needs at least 2 x 2 pixels");
+    checkConfig(static_cast<double>(heightmap->nx) * heightmap->ny <= kMaxTerrainCells, "heightmap",
+                "has " + std::to_string(heightmap->nx) + " x " + std::to_string(heightmap->ny) +
+                    " pixels; at most " + number(kMaxTerrainCells) + " terrain cells");
     checkConfig(heightmap->cell_m > 0.0, "heightmap.cell_m", "must be > 0");
+    checkRange(heightmap->cell_m, "heightmap.cell_m", 0.01, false, 100.0);
+    checkPoints({heightmap->origin}, "heightmap.origin");
     checkConfig(heightmap->heights.size() ==
                     static_cast<std::size_t>(heightmap->nx) * static_cast<std::size_t>(heightmap->ny),
                 "heightmap", "pixel count does not match nx * ny");
@@ -121,14 +172,23 @@ ObjectGroupSpec defaultObjectGroup(ObjectKind kind) {
 void ObjectGroupSpec::validate() const {
   checkConfig(from_m >= 0.0, "from_m", "must be >= 0");
   checkConfig(to_m < 0.0 || to_m > from_m, "to_m", "must be > from_m (or negative for the end)");
+  checkArclengths(from_m, to_m);
   checkConfig(offset_m.min <= offset_m.max, "offset_m", "min must not exceed max");
+  checkRange(offset_m.min, "offset_m", -kMaxSizeM, false, kMaxSizeM);
+  checkRange(offset_m.max, "offset_m", -kMaxSizeM, false, kMaxSizeM);
   if (!polygon.empty()) checkPolygon(polygon, "polygon");
   checkConfig(density_per_100m2 >= 0.0, "density_per_100m2", "must be >= 0");
+  checkRange(density_per_100m2, "density_per_100m2", 0.0, false, 1e4, " objects per 100 m^2");
   checkConfig(min_spacing_m >= 0.0, "min_spacing_m", "must be >= 0");
+  checkRange(min_spacing_m, "min_spacing_m", 0.0, false, kMaxObjectSizeM);
   checkConfig(spacing_m > 0.0, "spacing_m", "must be > 0");
+  checkRange(spacing_m, "spacing_m", 0.01, false, kMaxSizeM);
   checkConfig(fill >= 0.0 && fill <= 1.0, "fill", "must be within [0, 1]");
   checkConfig(jitter_m >= 0.0, "jitter_m", "must be >= 0");
+  checkRange(jitter_m, "jitter_m", 0.0, false, kMaxObjectSizeM);
+  checkRange(yaw_deg, "yaw_deg", -3600.0, false, 3600.0, " deg");
   checkConfig(keep_out_m >= 0.0, "keep_out_m", "must be >= 0");
+  checkRange(keep_out_m, "keep_out_m", 0.0, false, kMaxSizeM);
   radius_m.validate("radius_m", true);
   height_m.validate("height_m", true);
   canopy_radius_m.validate("canopy_radius_m", true);
@@ -142,13 +202,20 @@ void ObjectGroupSpec::validate() const {
 }
 
 void BuildingSpec::validate(const std::vector<Material>& materials) const {
+  checkPoints({center}, "center");
   checkConfig(size_m.x() > 0.0 && size_m.y() > 0.0, "size_m", "must be > 0");
+  checkRange(size_m.x(), "size_m", 0.0, true, kMaxSizeM);
+  checkRange(size_m.y(), "size_m", 0.0, true, kMaxSizeM);
+  checkRange(yaw_deg, "yaw_deg", -3600.0, false, 3600.0, " deg");
   checkConfig(height_m > 0.0, "height_m", "must be > 0");
+  checkRange(height_m, "height_m", 0.0, true, kMaxSizeM);
   checkMaterialName(materials, material, "material");
 }
 
 void DomeSpec::validate(const std::vector<Material>& materials) const {
+  checkPoints({center}, "center");
   checkConfig(radius_m > 0.0, "radius_m", "must be > 0");
+  checkRange(radius_m, "radius_m", 0.0, true, kMaxSizeM);
   checkConfig(height_m > 0.0 && height_m <= radius_m, "height_m",
               "must be within (0, radius_m] (a spherical cap)");
   checkMaterialName(materials, material, "material");
@@ -156,32 +223,55 @@ void DomeSpec::validate(const std::vector<Material>& materials) const {
 
 void FenceSpec::validate(const std::vector<Material>& materials) const {
   checkConfig(points.empty() || points.size() >= 2, "points", "a fence needs at least 2 points");
+  checkPoints(points, "points");
   checkConfig(from_m >= 0.0, "from_m", "must be >= 0");
   checkConfig(to_m < 0.0 || to_m > from_m, "to_m", "must be > from_m (or negative for the end)");
+  checkArclengths(from_m, to_m);
+  checkRange(offset_m, "offset_m", -kMaxSizeM, false, kMaxSizeM);
   checkConfig(height_m > 0.0, "height_m", "must be > 0");
+  checkRange(height_m, "height_m", 0.0, true, kMaxSizeM);
   checkConfig(post_spacing_m > 0.1, "post_spacing_m", "must be > 0.1");
+  checkRange(post_spacing_m, "post_spacing_m", 0.1, true, kMaxSizeM);
   checkConfig(post_radius_m > 0.0, "post_radius_m", "must be > 0");
+  checkRange(post_radius_m, "post_radius_m", 0.0, true, kMaxObjectSizeM);
   checkMaterialName(materials, material, "material");
   checkMaterialName(materials, post_material, "post_material");
 }
 
 void GateSpec::validate() const {
   checkConfig(at_m >= 0.0, "at_m", "must be >= 0");
+  checkRange(at_m, "at_m", 0.0, false, kMaxRouteLengthM);
   checkConfig(width_m > 0.0, "width_m", "must be > 0");
+  checkRange(width_m, "width_m", 0.0, true, kMaxSizeM);
   checkConfig(height_m > 1.5, "height_m", "must be > 1.5 m (the robot with its radar passes under)");
+  checkRange(height_m, "height_m", 1.5, true, kMaxSizeM);
   checkConfig(wing_m >= 0.0, "wing_m", "must be >= 0");
+  checkRange(wing_m, "wing_m", 0.0, false, kMaxSizeM);
 }
 
 void GarageSpec::validate(const std::vector<Material>& materials) const {
   checkConfig(at_m >= 0.0, "at_m", "must be >= 0");
+  checkRange(at_m, "at_m", 0.0, false, kMaxRouteLengthM);
   checkConfig(length_m > 0.0, "length_m", "must be > 0");
+  checkRange(length_m, "length_m", 0.0, true, kMaxSizeM);
   checkConfig(width_m > 0.0, "width_m", "must be > 0");
+  checkRange(width_m, "width_m", 0.0, true, kMaxSizeM);
   checkConfig(height_m > 1.5, "height_m", "must be > 1.5 m (the robot with its radar passes under)");
+  checkRange(height_m, "height_m", 1.5, true, kMaxSizeM);
   checkMaterialName(materials, material, "material");
 }
 
 void UserMeshSpec::validate(const std::vector<Material>& materials) const {
   checkMaterialName(materials, material, "material");
+  checkConfig(triangles.size() <= kMaxMeshTriangles, "triangles",
+              "the mesh has " + std::to_string(triangles.size()) + " triangles; at most " +
+                  std::to_string(kMaxMeshTriangles));
+  checkPoints({origin}, "position");
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    checkConfig(vertices[k].allFinite() && vertices[k].cwiseAbs().maxCoeff() <= static_cast<float>(kMaxCoordinateM),
+                "vertices", "vertex " + std::to_string(k) + " is not finite or beyond " +
+                                number(kMaxCoordinateM) + " m once placed");
+  }
   for (const auto& t : triangles) {
     checkConfig(t.minCoeff() >= 0 && t.maxCoeff() < static_cast<int>(vertices.size()), "triangles",
                 "a triangle refers to a missing vertex");

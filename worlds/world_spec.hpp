@@ -6,6 +6,7 @@
 // positions or relative to the route: at arclength s (m, from the first control point) and a signed
 // lateral offset (m, positive to the left of the driving direction).
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,10 +17,34 @@
 
 namespace rtr::worlds {
 
+/// Upper limits of a world recipe. A world file is user input: a slip (margin_m: 40000,
+/// density_per_100m2: 1e9, a control point at 1e30, .nan) must give a ConfigError naming the key,
+/// not hours of generation, a float overflow or an out-of-memory kill. Each limit is 10-100x what
+/// the four field routes use (routes of 175-373 m, worlds of 150-230 m, 0.3-0.6 M terrain cells,
+/// < 10 k objects); validate() checks the per-key ones, checkGenerationCost() (generator.hpp) the
+/// totals, before anything large is allocated.
+namespace limits {
+inline constexpr double kMaxCoordinateM = 1e5;        ///< |x|, |y| (and |z|) of any given point (m).
+inline constexpr std::size_t kMaxListPoints = 10000;  ///< Points of one list (route, polygon, fence).
+inline constexpr double kMaxSizeM = 1000.0;           ///< Sizes, heights, offsets, margins, widths (m).
+inline constexpr double kMaxObjectSizeM = 50.0;       ///< Sizes of trees, bushes, tufts, cars, potholes (m).
+inline constexpr double kMaxRouteLengthM = 20000.0;   ///< Centreline length, and every arclength key (m).
+inline constexpr double kMaxRoutePoints = 400000;     ///< Centreline points (20 km at 5 cm).
+inline constexpr double kMaxWorldSizeM = 4000.0;      ///< Terrain extent along x and along y (m).
+inline constexpr double kMaxTerrainCells = 16e6;      ///< 1 km^2 at 0.25 m: about 0.4 GB of terrain.
+inline constexpr double kMaxObjects = 500000;         ///< Objects of every group together.
+inline constexpr double kMaxFencePosts = 200000;      ///< Posts of every fence and gate wing.
+/// Elementary steps of the rasterising and placement loops (track, patches, potholes, scatter
+/// tests): a few seconds of generation.
+inline constexpr double kMaxWork = 4e8;
+inline constexpr std::size_t kMaxMeshTriangles = 5000000;  ///< Triangles of one user mesh.
+}  // namespace limits
+
 /// A closed min/max interval of a random size (uniform draw).
 struct Interval {
   double min = 0.0, max = 0.0;
-  void validate(const std::string& key, bool positive) const;
+  /// Finite, min <= max, min > 0 (positive) or >= 0, max <= max_allowed.
+  void validate(const std::string& key, bool positive, double max_allowed = limits::kMaxObjectSizeM) const;
 };
 
 enum class Side { kBoth, kLeft, kRight };
@@ -71,9 +96,9 @@ struct TerrainSpec {
   /// up the ground beyond ~40 m is seen at under 2 degrees of grazing and returns little; the
   /// heightfield (and its triangle count) ends here.
   double margin_m = 40.0;
-  double cell_m = 0.25;         ///< Issue 3: cells of 0.25 m or finer.
+  double cell_m = 0.25;         ///< Issue 3: cells of 0.25 m or finer (and 1 cm or coarser).
   double elevation_m = 0.5;     ///< Amplitude of the smooth relief (m).
-  double wavelength_m = 40.0;   ///< Dominant wavelength of the relief (m); two octaves below it.
+  double wavelength_m = 40.0;   ///< Dominant wavelength of the relief (m, >= 1); two octaves below it.
   double roughness_m = 0.02;    ///< Amplitude of the small-scale roughness (m, wavelength ~1 m).
   PotholeSpec potholes;
   std::vector<SurfacePatch> patches;
@@ -98,7 +123,7 @@ struct ObjectGroupSpec {
   std::vector<Eigen::Vector2d> polygon;   ///< When set, scatter inside it instead of the band.
   double density_per_100m2 = 1.0;         ///< Scatter density (objects per 100 m^2).
   double min_spacing_m = 2.0;             ///< Scatter: minimum distance between objects' centres.
-  double spacing_m = 3.0;                 ///< Row: distance between objects along the row (m).
+  double spacing_m = 3.0;                 ///< Row: distance between objects along the row (m, >= 1 cm).
   double fill = 1.0;                      ///< Row: probability that a slot is occupied.
   double jitter_m = 0.0;                  ///< Row: uniform jitter along and across (m).
   double yaw_deg = 0.0;                   ///< Row: object yaw relative to the route tangent.

@@ -2,7 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <Eigen/LU>
+
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <span>
 #include <vector>
@@ -113,6 +116,13 @@ SE3 decodePose(std::span<const std::uint8_t> b, const std::filesystem::path& pat
     for (int c = 0; c < 3; ++c) C(r, c) = v[4 * r + c];
     t(r) = v[4 * r + 3];
   }
+  // A stored rotation is orthonormal to rounding (~1e-15); anything else is a corrupt file, and
+  // would make every pose composed with it meaningless.
+  const bool rotation = C.allFinite() && (C.transpose() * C - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+                        C.determinant() > 0.0;
+  if (!rotation || !t.allFinite()) {
+    throw MapStoreError(path, std::string("corrupt map: ") + what + " is not a finite rigid transform");
+  }
   return SE3(SO3(C), t);
 }
 
@@ -129,6 +139,9 @@ Mat6 decodeCovariance(std::span<const std::uint8_t> b, const std::filesystem::pa
   double v[21];
   if (b.size() != sizeof v) throw MapStoreError(path, "corrupt map: an edge covariance has the wrong size");
   std::memcpy(v, b.data(), sizeof v);
+  for (const double x : v) {
+    if (!std::isfinite(x)) throw MapStoreError(path, "corrupt map: an edge covariance is not finite");
+  }
   Mat6 M;
   int k = 0;
   for (int r = 0; r < 6; ++r)
@@ -333,6 +346,10 @@ TeachMap loadMap(const std::filesystem::path& path) {
                                       std::to_string(v.submap_id));
       }
       const VertexId owner = map.submap(v.submap_id).vertex_id;
+      if (owner < 0) {
+        throw MapStoreError(path, "corrupt map: submap " + std::to_string(v.submap_id) + " belongs to vertex " +
+                                      std::to_string(owner));
+      }
       if (owner > v.id) {
         throw MapStoreError(path, "corrupt map: vertex " + std::to_string(v.id) + " points to submap " +
                                       std::to_string(v.submap_id) + " of a later vertex");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace rtr::mapping {
@@ -142,11 +143,25 @@ std::vector<Vec2> decodeSubmapPoints(std::span<const std::uint8_t> blob) {
   std::vector<Vec2> points;
   points.reserve(count);
   std::size_t at = 0;
-  std::int32_t x = -kCellOffset;
+  // The encoder writes the canonical form (Submap::fromPoints): cells within +/- kMaxCell,
+  // sorted by (x, y) without duplicates. Anything else is a corrupt blob, and is refused here so
+  // that a loaded submap keeps the invariant the rest of the stack relies on. x is accumulated in
+  // 64 bits: a corrupt increment must not overflow.
+  const std::int64_t max_cell = toCell(Submap::kMaxAbsCoordinateM);
+  std::int64_t x = -kCellOffset;
+  std::int64_t prev_x = 0, prev_y = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
-    x += static_cast<std::int32_t>(getVarint(payload, at));
+    x += getVarint(payload, at);
     const std::int32_t y = unzigzag(getVarint(payload, at));
-    points.emplace_back(fromCell(x), fromCell(y));
+    if (x < -max_cell || x > max_cell || std::abs(std::int64_t{y}) > max_cell) {
+      throw std::runtime_error("submap blob point " + std::to_string(i) + " lies beyond +/-327.67 m");
+    }
+    if (i > 0 && x == prev_x && y <= prev_y) {
+      throw std::runtime_error("submap blob points are not sorted (point " + std::to_string(i) + ")");
+    }
+    prev_x = x;
+    prev_y = y;
+    points.emplace_back(fromCell(static_cast<std::int32_t>(x)), fromCell(y));
   }
   if (at != payload.size()) throw std::runtime_error("submap blob has trailing bytes");
   return points;

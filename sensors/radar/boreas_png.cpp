@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <opencv2/core.hpp>
 
 #include "autonomy/common/config_error.hpp"
@@ -24,6 +25,9 @@ std::uint64_t getLittleEndian(const std::uint8_t* p, int bytes) {
   return v;
 }
 
+// Microseconds that still fit rtr::Time (int64 nanoseconds): the years 1678-2262.
+constexpr std::int64_t kMaxMicros = std::numeric_limits<std::int64_t>::max() / 1000;
+
 // The stamp encoded in a Boreas file name ("1606417230036848.png"), if it is one.
 bool stampFromFileName(const std::filesystem::path& path, Time& stamp) {
   const std::string stem = path.stem().string();
@@ -31,7 +35,9 @@ bool stampFromFileName(const std::filesystem::path& path, Time& stamp) {
   for (const char c : stem) {
     if (c < '0' || c > '9') return false;
   }
-  stamp = Time::fromMicros(std::stoll(stem));
+  const long long us = std::stoll(stem);  // at most 18 digits: fits
+  if (us > kMaxMicros) return false;
+  stamp = Time::fromMicros(us);
   return true;
 }
 
@@ -85,13 +91,19 @@ RadarScan readBoreasPng(const std::filesystem::path& path, const BoreasFormat& f
   bool encoder_moves = image.rows == 1;
   for (int a = 0; a < image.rows; ++a) {
     const std::uint8_t* row = image.ptr<std::uint8_t>(a);
-    scan.azimuth_stamps[a] = Time::fromMicros(static_cast<std::int64_t>(getLittleEndian(row, 8)));
     const auto count = static_cast<std::uint16_t>(getLittleEndian(row + 8, 2));
     if (count >= format.encoder_counts_per_rev) {
       fail(path, "not a Boreas radar PNG (or wrong encoder_counts_per_rev): row " +
                      std::to_string(a) + " has encoder count " + std::to_string(count) +
                      ", outside 0.." + std::to_string(format.encoder_counts_per_rev - 1));
     }
+    // Range-checked before the conversion to nanoseconds, which would overflow (UB) otherwise.
+    const auto us = static_cast<std::int64_t>(getLittleEndian(row, 8));
+    if (us > kMaxMicros || us < -kMaxMicros) {
+      fail(path, "not a Boreas radar PNG: row " + std::to_string(a) + " has the timestamp " +
+                     std::to_string(us) + " us, outside the years 1678-2262");
+    }
+    scan.azimuth_stamps[a] = Time::fromMicros(us);
     if (a > 0 && scan.azimuth_stamps[a] < scan.azimuth_stamps[a - 1]) {
       fail(path,
            "not a Boreas radar PNG: azimuth timestamps run backwards at row " + std::to_string(a));

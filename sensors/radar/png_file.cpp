@@ -15,6 +15,13 @@ namespace {
 
 constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
+// Limits checked before anything is decoded, so that a header claiming 10^5 x 10^5 pixels (a few
+// bytes of file) is refused instead of allocating gigabytes. A Boreas scan is 400 x ~3400-6900
+// bytes, a RADIATE scan 400 x 576: the limits leave 10x room.
+constexpr std::uint32_t kMaxSide = 65535;
+constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 26;  // 64 M (64 MB of 8-bit pixels)
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{256} << 20;
+
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& message) {
   throw ConfigError(path.string(), message);
 }
@@ -83,6 +90,14 @@ void checkPngStructure(const std::filesystem::path& path, const std::vector<std:
     }
     if (!seen_header) {
       if (type != "IHDR" || length != 13) fail(path, "corrupt PNG: the first chunk is not IHDR");
+      const std::uint32_t width = readBigEndian32(&bytes[pos + 8]);
+      const std::uint32_t height = readBigEndian32(&bytes[pos + 12]);
+      if (width == 0 || height == 0) fail(path, "corrupt PNG: the image is 0 pixels wide or high");
+      if (width > kMaxSide || height > kMaxSide || std::uint64_t{width} * height > kMaxPixels) {
+        fail(path, "PNG of " + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels is too large for a radar scan (at most " + std::to_string(kMaxSide) +
+                       " per side and " + std::to_string(kMaxPixels) + " pixels)");
+      }
       const int bit_depth = bytes[pos + 8 + 8];
       const int colour_type = bytes[pos + 8 + 9];
       if (bit_depth != 8 || colour_type != 0) {
@@ -101,6 +116,8 @@ void checkPngStructure(const std::filesystem::path& path, const std::vector<std:
 cv::Mat readGray8Png(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxFileBytes) fail(path, "larger than 256 MB: not a radar scan");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file for reading");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),

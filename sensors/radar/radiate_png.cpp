@@ -1,5 +1,6 @@
 #include "sensors/radar/radiate_png.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -67,20 +68,36 @@ std::map<int, Time> readRadiateTimestamps(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) fail(path, "cannot open the RADIATE timestamp file");
   static const std::regex kLine(R"(^\s*Frame:\s*(\d+)\s+Time:\s*(\d+)(?:\.(\d{1,9})\d*)?\s*$)");
+  // Real lines are ~40 characters. Longer ones are refused before the regex, whose backtracking
+  // recursion grows with the line (a megabyte of digits overflowed the stack).
+  constexpr std::size_t kMaxLine = 200;
   std::map<int, Time> stamps;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
+    const std::string where = path.string() + ":" + std::to_string(n);
+    if (line.size() > kMaxLine) {
+      throw ConfigError("", "line of " + std::to_string(line.size()) + " characters; expected 'Frame: N Time: <unix seconds>'", where);
+    }
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::smatch m;
     if (!std::regex_match(line, m, kLine)) {
-      throw ConfigError("", "expected 'Frame: N Time: <unix seconds>', got '" + line + "'",
-                        path.string() + ":" + std::to_string(n));
+      throw ConfigError("", "expected 'Frame: N Time: <unix seconds>', got '" + line + "'", where);
+    }
+    // Frame numbers up to 9 digits fit an int; whole seconds up to 9e9 (year 2255) fit rtr::Time.
+    const std::string frame = m[1].str(), seconds = m[2].str();
+    const auto significant = [](const std::string& digits) {
+      const auto first = digits.find_first_not_of('0');
+      return first == std::string::npos ? std::size_t{0} : digits.size() - first;
+    };
+    if (significant(frame) > 9) throw ConfigError("", "frame number " + frame + " is out of range", where);
+    if (significant(seconds) > 10 || (significant(seconds) == 10 && seconds.substr(seconds.size() - 10) > "9000000000")) {
+      throw ConfigError("", "time " + seconds + " s is out of range (after the year 2255)", where);
     }
     std::string fraction = m[3].str();
     fraction.resize(9, '0');
-    const std::int64_t ns = std::stoll(m[2].str()) * 1000000000LL + std::stoll(fraction);
-    stamps[std::stoi(m[1].str())] = Time{ns};
+    const std::int64_t ns = std::stoll(seconds) * 1000000000LL + std::stoll(fraction);
+    stamps[std::stoi(frame)] = Time{ns};
   }
   if (stamps.empty()) fail(path, "no 'Frame: N Time: s' lines in the RADIATE timestamp file");
   return stamps;
@@ -96,6 +113,8 @@ RadarScan readRadiateScan(const std::filesystem::path& path, const RadiateFormat
   if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) {
     fail(path, "a RADIATE scan is named by its frame number (e.g. 000001.png)");
   }
+  const std::size_t first_digit = std::min(stem.find_first_not_of('0'), stem.size());
+  if (stem.size() - first_digit > 9) fail(path, "frame number " + stem + " is out of range");
   const int frame = std::stoi(stem);
   const cv::Mat image = readRadiateImage(path, format);  // the file's own problems first
   std::filesystem::path stamps_file;
