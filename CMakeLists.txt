@@ -9,6 +9,7 @@ endif()
 option(RTR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(RTR_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(RTR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RTR_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; tools/fuzz configures build-fuzz/)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RtrHelpers)
@@ -20,6 +21,10 @@ foreach(folder autonomy worlds sensors vehicle sim tools)
     add_subdirectory(${folder})
   endif()
 endforeach()
+
+if(RTR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(RTR_BUILD_TESTS)
   enable_testing()

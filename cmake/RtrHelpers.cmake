@@ -14,8 +14,25 @@ target_compile_options(rtr_build_options INTERFACE -Wall -Wextra -Wpedantic)
 if(RTR_WERROR)
   target_compile_options(rtr_build_options INTERFACE -Werror)
 endif()
+if(RTR_SANITIZE AND RTR_FUZZ)
+  message(FATAL_ERROR "RTR_FUZZ brings its own sanitizers: leave RTR_SANITIZE off")
+endif()
+# Undefined behaviour aborts (-fno-sanitize-recover) so that a test or a fuzzer fails on it instead
+# of printing a warning nobody reads.
 if(RTR_SANITIZE)
-  target_compile_options(rtr_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(rtr_build_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(rtr_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+# libFuzzer (fuzz/): every project library gets coverage instrumentation and the sanitizers; the
+# fuzz executables add -fsanitize=fuzzer (the fuzzing engine and its main) at link time.
+if(RTR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RTR_FUZZ=ON needs clang (libFuzzer is part of clang's runtime): "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++-14, as tools/fuzz does")
+  endif()
+  target_compile_options(rtr_build_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(rtr_build_options INTERFACE -fsanitize=address,undefined)
 endif()
 # Repository-relative includes: #include "autonomy/common/se3.hpp".
