@@ -392,7 +392,7 @@ std::string indexed(const char* part, std::size_t k) { return std::string("world
 
 std::string count(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.3g", v);
+  std::snprintf(text, sizeof text, std::abs(v) < 1e9 ? "%.0f" : "%.3g", v);
   return text;
 }
 

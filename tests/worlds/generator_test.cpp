@@ -2,6 +2,9 @@
 // streams per object group, drivability by construction, and spec errors naming their key.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "autonomy/common/config_error.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/generator.hpp"
@@ -119,6 +122,84 @@ TEST(Generator, BadSpecNamesTheKey) {
     EXPECT_EQ(e.key(), "buildings[0].material");
     EXPECT_NE(std::string(e.what()).find("unknown material 'adamantium'"), std::string::npos) << e.what();
   }
+}
+
+std::string keyOfError(const WorldSpec& spec, std::string* what = nullptr) {
+  try {
+    (void)checkGenerationCost(spec);
+  } catch (const ConfigError& e) {
+    if (what) *what = e.what();
+    return e.key();
+  }
+  return "(no error)";
+}
+
+TEST(Generator, RunawaySpecsAreRefusedBeforeAllocatingNamingTheKey) {
+  // Each of these asked for gigabytes or hours before the limits (worlds::limits).
+  std::string what;
+  WorldSpec spec = smallWood(1);
+  const GenerationCost cost = checkGenerationCost(spec);
+  EXPECT_GT(cost.terrain_cells, 1e4);
+  EXPECT_LT(cost.terrain_cells, 1e5);
+  EXPECT_GT(cost.objects, 10.0);
+
+  spec.terrain.margin_m = 5000;  // beyond the per-key limit
+  EXPECT_EQ(keyOfError(spec, &what), "terrain.margin_m") << what;
+  spec = smallWood(1);
+  for (auto& p : spec.route.points) p *= 90.0;  // a 4.5 km wide world
+  EXPECT_EQ(keyOfError(spec, &what), "terrain.margin_m") << what;
+  EXPECT_NE(what.find("at most 4000 m along each axis"), std::string::npos) << what;
+  spec = smallWood(1);
+  spec.terrain.cell_m = 0.01;  // 80 x 60 m at 1 cm: 48 M cells
+  EXPECT_EQ(keyOfError(spec, &what), "terrain.cell_m") << what;
+  spec = smallWood(1);
+  spec.objects[0].density_per_100m2 = 1e4;
+  spec.objects[0].offset_m = {1.0, 100.0};
+  EXPECT_EQ(keyOfError(spec, &what), "objects[0].density_per_100m2") << what;
+  spec = smallWood(1);
+  spec.objects[1].layout = ObjectGroupSpec::Layout::kRow;
+  spec.objects[1].to_m = 20000;
+  spec.objects[1].spacing_m = 0.01;
+  EXPECT_EQ(keyOfError(spec, &what), "objects[1].spacing_m") << what;
+  spec = smallWood(1);
+  spec.objects[1].spacing_m = 1e-9;  // a row this dense never advanced along the route
+  EXPECT_EQ(keyOfError(spec, &what), "objects[1].spacing_m") << what;
+  spec = smallWood(1);
+  spec.terrain.route_material = "gravel";
+  spec.terrain.route_width_m = 100;
+  spec.terrain.cell_m = 0.05;
+  EXPECT_EQ(keyOfError(spec, &what), "terrain.route_width_m") << what;
+  spec = smallWood(1);
+  spec.fences[0].points = {{-5e4, 0}, {5e4, 0}};
+  spec.fences[0].post_spacing_m = 0.11;
+  EXPECT_EQ(keyOfError(spec, &what), "fences[0].post_spacing_m") << what;
+  spec = smallWood(1);
+  BuildingSpec b;
+  b.yaw_deg = std::nan("");
+  spec.buildings.push_back(b);
+  EXPECT_EQ(keyOfError(spec, &what), "buildings[0].yaw_deg") << what;
+  spec = smallWood(1);
+  spec.terrain.elevation_m = 1e300;  // overflowed the float heights to inf
+  EXPECT_EQ(keyOfError(spec, &what), "terrain.elevation_m") << what;
+  spec = smallWood(1);
+  spec.objects[0].radius_m = {0.1, std::numeric_limits<double>::infinity()};
+  EXPECT_EQ(keyOfError(spec, &what), "objects[0].radius_m") << what;
+  EXPECT_NE(what.find("must be finite"), std::string::npos) << what;
+  // generateWorld applies the same limits.
+  spec = smallWood(1);
+  spec.terrain.cell_m = 0.01;
+  EXPECT_THROW(generateWorld(spec), ConfigError);
+}
+
+TEST(Generator, ScatterPolygonFarBeyondTheWorldIsCheap) {
+  // A polygon reaching 100 km away: its spacing grid once had 10^10 cells.
+  WorldSpec spec = smallWood(1);
+  ObjectGroupSpec far = defaultObjectGroup(ObjectKind::kBush);
+  far.polygon = {{-1e5, -1e5}, {1e5, -1e5}, {1e5, 1e5}, {-1e5, 1e5}};
+  far.density_per_100m2 = 1e-6;
+  spec.objects.push_back(far);
+  const WorldDescription w = generateWorld(spec);
+  EXPECT_GT(w.meshes.size(), 0u);
 }
 
 }  // namespace
