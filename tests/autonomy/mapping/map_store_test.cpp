@@ -241,6 +241,27 @@ TEST_F(MapStoreTest, CorruptOrForeignFilesGiveAnErrorNamingTheFile) {
   EXPECT_NE(truncated_error.find("corrupt"), std::string::npos) << truncated_error;
 }
 
+TEST_F(MapStoreTest, ImpossibleValuesInAReadableFileAreCorruption) {
+  // SQLite checks its pages, not our values: a pose that is not a rotation, a NaN covariance or a
+  // submap owned by vertex -1 (which threw std::out_of_range from deep inside the loader) are
+  // reported as a corrupt map.
+  const fs::path scaled = dir_ / "scaled.sqlite";
+  saveMap(sampleMap(), scaled);
+  // 2.0 (0x4000000000000000) in place of the first rotation entry of vertex 2.
+  execSql(scaled, "UPDATE vertices SET T_world_vertex = x'0000000000000040' || substr(T_world_vertex, 9) WHERE id = 2");
+  EXPECT_EQ(errorOf(scaled), scaled.string() + ": corrupt map: a vertex pose is not a finite rigid transform");
+
+  const fs::path nan_edge = dir_ / "nan_edge.sqlite";
+  saveMap(sampleMap(), nan_edge);
+  execSql(nan_edge, "UPDATE edges SET covariance = x'000000000000F87F' || substr(covariance, 9) WHERE to_id = 1");
+  EXPECT_EQ(errorOf(nan_edge), nan_edge.string() + ": corrupt map: an edge covariance is not finite");
+
+  const fs::path orphan = dir_ / "orphan.sqlite";
+  saveMap(sampleMap(), orphan);
+  execSql(orphan, "UPDATE submaps SET vertex_id = -1 WHERE id = 0");
+  EXPECT_EQ(errorOf(orphan), orphan.string() + ": corrupt map: submap 0 belongs to vertex -1");
+}
+
 MapFileInfo saveAndInspect(const TeachMap& map, const fs::path& p) {
   saveMap(map, p);
   const MapFileInfo info = inspectMap(p);

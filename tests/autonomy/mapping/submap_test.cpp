@@ -73,6 +73,49 @@ TEST(Submap, CorruptBlobsAreRejectedWithAReason) {
   EXPECT_THROW(decodeSubmapPoints(std::span(blob).first(10)), std::runtime_error);
 }
 
+/// A blob of raw (x increment, zigzag y) varint pairs with a valid header and checksum.
+std::vector<std::uint8_t> rawBlob(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& cells) {
+  std::vector<std::uint8_t> payload;
+  auto put = [&](std::uint32_t v) {
+    while (v >= 0x80) {
+      payload.push_back(static_cast<std::uint8_t>(v | 0x80));
+      v >>= 7;
+    }
+    payload.push_back(static_cast<std::uint8_t>(v));
+  };
+  for (const auto& [dx, zy] : cells) {
+    put(dx);
+    put(zy);
+  }
+  std::vector<std::uint8_t> blob{'R', 'S', 'M', '1', 1, 0, 0, 0};
+  const auto n = static_cast<std::uint32_t>(cells.size());
+  const std::uint32_t crc = crc32(payload);
+  for (int k = 0; k < 4; ++k) blob.push_back(static_cast<std::uint8_t>(n >> (8 * k)));
+  for (int k = 0; k < 4; ++k) blob.push_back(static_cast<std::uint8_t>(crc >> (8 * k)));
+  blob.insert(blob.end(), payload.begin(), payload.end());
+  return blob;
+}
+
+std::string decodeError(const std::vector<std::uint8_t>& blob) {
+  try {
+    decodeSubmapPoints(blob);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Submap, NonCanonicalBlobsWithAValidChecksumAreRejected) {
+  // x starts at -32768 cm: an increment of 32768 is x = 0; zigzag 2 is y = 1, 1 is y = -1.
+  EXPECT_EQ(decodeSubmapPoints(rawBlob({{32768, 2}, {0, 4}})).size(), 2u);
+  EXPECT_EQ(decodeError(rawBlob({{32768, 4}, {0, 2}})), "submap blob points are not sorted (point 1)");
+  EXPECT_EQ(decodeError(rawBlob({{32768, 2}, {0, 2}})), "submap blob points are not sorted (point 1)");
+  EXPECT_EQ(decodeError(rawBlob({{0, 0}})), "submap blob point 0 lies beyond +/-327.67 m");
+  EXPECT_EQ(decodeError(rawBlob({{32768, 2 * 40000}})), "submap blob point 0 lies beyond +/-327.67 m");
+  // Increments that overflowed a 32-bit x (undefined behaviour) before x was 64-bit.
+  EXPECT_EQ(decodeError(rawBlob({{0xFFFFFFFFu, 0}, {0xFFFFFFFFu, 0}})), "submap blob point 0 lies beyond +/-327.67 m");
+}
+
 TEST(Submap, Crc32MatchesTheStandardCheckValue) {
   const std::string s = "123456789";
   EXPECT_EQ(crc32(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size())), 0xCBF43926u);

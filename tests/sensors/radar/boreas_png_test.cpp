@@ -109,6 +109,53 @@ TEST(BoreasPng, BadFilesGiveClearErrors) {
   expectFileError([&] { readBoreasPng(good, {0.0438, 0.0, 400}); }, good, "encoder_counts_per_rev");
 }
 
+// A PNG chunk with its CRC-32 (ISO/IEC 15948 Annex D).
+void appendChunk(std::vector<char>& png, const std::string& type, const std::vector<std::uint8_t>& data) {
+  auto be32 = [&](std::uint32_t v) {
+    for (int k = 3; k >= 0; --k) png.push_back(static_cast<char>(v >> (8 * k)));
+  };
+  be32(static_cast<std::uint32_t>(data.size()));
+  std::vector<std::uint8_t> crc_input(type.begin(), type.end());
+  crc_input.insert(crc_input.end(), data.begin(), data.end());
+  std::uint32_t c = 0xffffffffu;
+  for (const std::uint8_t b : crc_input) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+  }
+  png.insert(png.end(), crc_input.begin(), crc_input.end());
+  be32(c ^ 0xffffffffu);
+}
+
+TEST(BoreasPng, HugeHeaderSizesAndOutOfRangeTimesGiveClearErrors) {
+  const auto dir = test::scratchDir("limits");
+  // A well-formed 57-byte PNG whose header claims 30000 x 30000 pixels: OpenCV allocated the
+  // 900 MB image before finding that the pixel data is missing.
+  std::vector<char> png = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
+  appendChunk(png, "IHDR", {0, 0, 0x75, 0x30, 0, 0, 0x75, 0x30, 8, 0, 0, 0, 0});
+  appendChunk(png, "IDAT", {0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01});
+  appendChunk(png, "IEND", {});
+  const auto huge = dir / "huge.png";
+  test::writeBytes(huge, png);
+  expectFileError([&] { readBoreasPng(huge, {}); }, huge,
+                  "PNG of 30000 x 30000 pixels is too large for a radar scan");
+
+  // A timestamp of 2^63 - 1 us: its conversion to nanoseconds overflowed (undefined behaviour).
+  cv::Mat image(2, 11 + 4, CV_8UC1, cv::Scalar(0));
+  for (int i = 0; i < 7; ++i) image.at<std::uint8_t>(1, i) = 0xff;
+  image.at<std::uint8_t>(1, 7) = 0x7f;
+  image.at<std::uint8_t>(1, 8) = 1;  // encoder counts 0 and 1
+  const auto late = dir / "late.png";
+  cv::imwrite(late.string(), image);
+  expectFileError([&] { readBoreasPng(late, {}); }, late,
+                  "row 1 has the timestamp 9223372036854775807 us, outside the years 1678-2262");
+  // A numeric file name beyond the range of rtr::Time is not taken as the stamp.
+  for (int i = 0; i < 8; ++i) image.at<std::uint8_t>(1, i) = i == 0 ? 0x10 : 0;  // 16 us
+  const auto named = dir / "999999999999999999.png";
+  cv::imwrite(named.string(), image);
+  const RadarScan scan = readBoreasPng(named, {});
+  EXPECT_EQ(scan.stamp, scan.azimuth_stamps[1]);
+}
+
 TEST(BoreasPng, WriterRejectsInconsistentScans) {
   const auto dir = test::scratchDir("writer");
   RadarScan scan = test::syntheticScan(10, 20, 4);

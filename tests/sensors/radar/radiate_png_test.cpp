@@ -103,5 +103,31 @@ TEST(RadiatePng, BadFilesGiveClearErrors) {
                   "expected 'Frame: N Time");
 }
 
+TEST(RadiatePng, OutOfRangeNumbersAndLongLinesGiveClearErrors) {
+  // These threw std::out_of_range (std::stoll / std::stoi), or overflowed the nanosecond time
+  // (undefined behaviour), instead of a ConfigError naming the line.
+  const auto dir = test::scratchDir("radiate_range");
+  const auto stamps = dir / "Navtech_Polar.txt";
+  auto expectLineError = [&](const std::string& text, const std::string& fragment) {
+    test::writeBytes(stamps, {text.begin(), text.end()});
+    expectFileError([&] { readRadiateTimestamps(stamps); }, stamps.string() + ":1", fragment);
+  };
+  expectLineError("Frame: 1 Time: 99999999999999999999999\n", "is out of range (after the year 2255)");
+  expectLineError("Frame: 1 Time: 9223372037.5\n", "is out of range");
+  expectLineError("Frame: 12345678901 Time: 1574859771.5\n", "frame number 12345678901 is out of range");
+  expectLineError("Frame: 1 Time: " + std::string(100000, '7') + "\n", "line of 100015 characters");
+  // Leading zeros are not significant; the largest accepted values read exactly.
+  const std::string edge = "Frame: 000000000999999999 Time: 0009000000000.999999999\n";
+  test::writeBytes(stamps, {edge.begin(), edge.end()});
+  const auto read = readRadiateTimestamps(stamps);
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read.at(999999999).ns, 9000000000999999999LL);
+
+  const auto bytes = test::readBytes(test::radiateDir() / "000001.png");
+  const auto long_name = dir / "123456789012.png";
+  test::writeBytes(long_name, bytes);
+  expectFileError([&] { readRadiateScan(long_name); }, long_name, "frame number 123456789012 is out of range");
+}
+
 }  // namespace
 }  // namespace rtr::sensors
