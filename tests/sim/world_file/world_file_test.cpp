@@ -147,5 +147,45 @@ TEST_F(WorldFile, HeightmapMustBeSixteenBit) {
   EXPECT_NE(e.find("w.yaml:5:5: terrain.heightmap.file: the heightmap must be a 16-bit"), std::string::npos) << e;
 }
 
+TEST_F(WorldFile, HeightmapSizeIsCheckedBeforeDecoding) {
+  // The IHDR of a PNG claiming 100000 x 100000 16-bit pixels (20 GB once decoded); the size is
+  // read from the header, so the image is refused without decoding it.
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8) + std::string("\0\x01\x86\xa0\0\x01\x86\xa0\x10\0\0\0\0", 13) + "crc!";
+  write("huge.png", png);
+  const auto f = write("w.yaml", std::string(kRoute) + "terrain:\n  heightmap:\n    file: huge.png\n");
+  std::string e = errorOf(f);
+  EXPECT_NE(e.find("w.yaml:5:5: terrain.heightmap.file: the heightmap is 100000 x 100000 pixels; at most "
+                   "16000000 pixels"),
+            std::string::npos)
+      << e;
+  write("notes.png", "a heightmap, I promise\n");
+  const auto g = write("g.yaml", std::string(kRoute) + "terrain:\n  heightmap:\n    file: notes.png\n");
+  e = errorOf(g);
+  EXPECT_NE(e.find("g.yaml:5:5: terrain.heightmap.file: cannot read the heightmap image (not a PNG file)"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(WorldFile, NonFiniteAndRunawayValuesAreReportedAtTheirLine) {
+  auto f = write("w.yaml", std::string(kRoute) +
+                               "buildings:\n"
+                               "  - {center: [0, .nan], size_m: [4, 4]}\n");
+  std::string e = errorOf(f);
+  EXPECT_NE(e.find("w.yaml:4:6: buildings[0].center: point 0 (0, nan) is not finite"), std::string::npos) << e;
+  f = write("w.yaml", std::string(kRoute) +
+                          "terrain:\n"
+                          "  cell_m: 0.01\n"
+                          "  margin_m: 200\n");
+  e = errorOf(f);
+  EXPECT_NE(e.find("w.yaml:4:3: terrain.cell_m: the terrain would have"), std::string::npos) << e;
+  f = write("w.yaml", std::string(kRoute) +
+                          "meshes:\n"
+                          "  - {file: box.obj, material: concrete, scale: 1e300}\n");
+  write("box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  e = errorOf(f);
+  EXPECT_NE(e.find("meshes[0].scale: must be <= 10000"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace rtr::sim
