@@ -15,8 +15,10 @@ std::string num(double v) {
   return buf;
 }
 
+// Event periods: at most 10 kHz (a shorter period only makes a run endless) and at most an hour.
 void checkPeriod(double v, const char* key) {
-  checkConfig(std::isfinite(v) && v > 0.0, key, std::string("must be > 0 s, got ") + num(v));
+  checkConfig(std::isfinite(v) && v >= 1e-4 && v <= 3600.0, key,
+              std::string("must be in [0.0001, 3600] s, got ") + num(v));
 }
 void checkLatency(double v, const char* key) {
   checkConfig(std::isfinite(v) && v >= 0.0 && v <= 10.0, key,
@@ -46,7 +48,9 @@ void SimulatorConfig::validate() const {
   checkPeriod(gyro_period_s, "gyro_period_s");
   checkPeriod(gps_period_s, "gps_period_s");
   checkPeriod(truth_period_s, "truth_period_s");
-  checkPeriod(max_sim_time_s, "max_sim_time_s");
+  // Up to 11 days of simulated time: far beyond any run, well inside rtr::Time (292 years).
+  checkConfig(std::isfinite(max_sim_time_s) && max_sim_time_s > 0.0 && max_sim_time_s <= 1e6,
+              "max_sim_time_s", "must be in (0, 1e6] s, got " + num(max_sim_time_s));
   checkPeriod(progress_period_s, "progress_period_s");
   checkConfig(radar_workers >= 0 && radar_workers <= 64, "radar_workers",
               "must be in [0, 64], got " + std::to_string(radar_workers));

@@ -15,7 +15,8 @@ bool finite(const Vec3& v) { return v.allFinite(); }
 }  // namespace
 
 void WarthogConfig::validate() const {
-  checkConfig(positive(step_s) && step_s <= 0.02, "step_s", "must be in (0, 0.02] s");
+  checkConfig(positive(step_s) && step_s >= 1e-4 && step_s <= 0.02, "step_s",
+              "must be in [0.0001, 0.02] s (a shorter step never finishes a run)");
   checkConfig(solver_iterations >= 1 && solver_iterations <= 1000, "solver_iterations",
               "must be in [1, 1000]");
   checkConfig(std::isfinite(history_s) && history_s >= 2.0, "history_s",

@@ -7,7 +7,10 @@
 namespace rtr::sensors {
 
 void GpsConfig::validate() const {
-  checkConfig(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "must be positive");
+  // Survey receivers deliver RTK fixes at up to 100 Hz; a rate outside this range would make a
+  // run generate fixes forever (or never).
+  checkConfig(std::isfinite(rate_hz) && rate_hz >= 0.01 && rate_hz <= 100.0, "rate_hz",
+              "must be in [0.01, 100] Hz");
   checkConfig(base_station_world.allFinite(), "base_station_world", "must be finite");
   checkConfig(std::isfinite(horizontal_rms_m) && horizontal_rms_m >= 0.0, "horizontal_rms_m",
               "must be non-negative (metres)");

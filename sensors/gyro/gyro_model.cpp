@@ -44,7 +44,10 @@ double flickerBankAllanVariance(double q2, double tau_s) {
 }  // namespace
 
 void GyroConfig::validate() const {
-  checkConfig(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "must be positive");
+  // MEMS gyros sample at up to a few kHz (the ICM-20948 at 9 kHz); beyond 10 kHz a run would
+  // spend its time on gyro samples.
+  checkConfig(std::isfinite(rate_hz) && rate_hz >= 1.0 && rate_hz <= 10000.0, "rate_hz",
+              "must be in [1, 10000] Hz");
   checkConfig(std::isfinite(noise_density_dps_rthz) && noise_density_dps_rthz >= 0.0,
               "noise_density_dps_rthz", "must be non-negative");
   checkConfig(std::isfinite(bias_instability_dph) && bias_instability_dph >= 0.0,

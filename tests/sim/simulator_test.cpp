@@ -247,6 +247,21 @@ TEST(Simulator, RejectsBadConfigNamingTheKey) {
     EXPECT_EQ(e.key(), "latency.gps_s");
     EXPECT_EQ(e.message(), "must be in [0, 10] s, got -0.1");
   }
+  // Periods so short that a run would never end, and a sim time beyond what rtr::Time holds.
+  auto messageOf = [](const SimulatorConfig& c) {
+    try {
+      c.validate();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  config = {};
+  config.control_period_s = 1e-300;
+  EXPECT_EQ(messageOf(config), "control_period_s: must be in [0.0001, 3600] s, got 1e-300");
+  config = {};
+  config.max_sim_time_s = 1e300;
+  EXPECT_EQ(messageOf(config), "max_sim_time_s: must be in (0, 1e6] s, got 1e+300");
 }
 
 }  // namespace

@@ -35,7 +35,10 @@ TEST(WarthogConfig, BadValuesNameTheirKey) {
     edit(c);
     return errorOf(c);
   };
-  EXPECT_EQ(with([](WarthogConfig& c) { c.step_s = 0.0; }), "step_s: must be in (0, 0.02] s");
+  EXPECT_EQ(with([](WarthogConfig& c) { c.step_s = 0.0; }),
+            "step_s: must be in [0.0001, 0.02] s (a shorter step never finishes a run)");
+  EXPECT_EQ(with([](WarthogConfig& c) { c.step_s = 1e-300; }),
+            "step_s: must be in [0.0001, 0.02] s (a shorter step never finishes a run)");
   EXPECT_EQ(with([](WarthogConfig& c) { c.history_s = 1.0; }),
             "history_s: must be at least 2 s (sensors sample up to 2 s in the past)");
   EXPECT_EQ(with([](WarthogConfig& c) { c.tyre_rays = 4; }),

@@ -125,6 +125,10 @@ TEST(GpsModel, ImpossibleConfigsNameTheKey) {
   GpsConfig c;
   c.rate_hz = -10.0;
   expectKey(c, "rate_hz");
+  c.rate_hz = 1e300;
+  expectKey(c, "rate_hz");
+  c.rate_hz = 1e-300;
+  expectKey(c, "rate_hz");
   c = {};
   c.horizontal_rms_m = -0.01;
   expectKey(c, "horizontal_rms_m");

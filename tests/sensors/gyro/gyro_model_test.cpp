@@ -204,6 +204,8 @@ TEST(GyroModel, ImpossibleConfigsNameTheKey) {
   GyroConfig c;
   c.rate_hz = 0.0;
   expectKey(c, "rate_hz");
+  c.rate_hz = 1e300;  // a period of 1e-300 s: a run that never ends
+  expectKey(c, "rate_hz");
   c = {};
   c.noise_density_dps_rthz = -1.0;
   expectKey(c, "noise_density_dps_rthz");
