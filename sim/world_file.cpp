@@ -104,9 +104,9 @@ void readRoute(const YamlReader& r, worlds::RouteSpec& s) {
   r.validate(s);
 }
 
-/// Heightmap files larger than this are refused before reading (a 4096 x 4096 16-bit PNG is at
+/// Heightmap and OBJ files larger than this are refused before reading (a 4096 x 4096 16-bit PNG is at
 /// most 32 MB even uncompressed).
-constexpr std::uintmax_t kMaxHeightmapFileBytes = 256u << 20;
+constexpr std::uintmax_t kMaxInputFileBytes = 256u << 20;
 
 /// Heightmap: a 16-bit single-channel PNG; row 0 is the north edge (image up = +y), column 0 the
 /// west edge; height = offset_m + scale_m * pixel value. The size in the PNG header is checked
@@ -117,7 +117,7 @@ worlds::HeightmapData readHeightmap(const YamlReader& r, const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) r.fail("file", "heightmap file not found: " + file.string());
   const std::uintmax_t file_bytes = fs::file_size(file, ec);
-  if (ec || file_bytes > kMaxHeightmapFileBytes) {
+  if (ec || file_bytes > kMaxInputFileBytes) {
     r.fail("file", "the heightmap file is larger than 256 MB: " + file.string());
   }
   std::ifstream in(file, std::ios::binary);
@@ -296,6 +296,37 @@ void readStructures(const YamlReader& root, WorldSpec& spec) {
   }
 }
 
+/// Faces with more corners than this are refused before tinyobjloader sees them: its ear-clipping
+/// triangulation is quadratic in the corner count (a 40 000-corner face took 5 s).
+constexpr std::size_t kMaxFaceCorners = 1024;
+
+/// Checks an OBJ file's size and the corner count of each face (`f` statement); throws at `r`.
+void checkObjFile(const YamlReader& r, const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(file, ec);
+  if (ec || bytes > kMaxInputFileBytes) r.fail("file", "the OBJ file is larger than 256 MB: " + file.string());
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    const std::size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] != 'f' || line.size() < start + 2 ||
+        (line[start + 1] != ' ' && line[start + 1] != '\t')) {
+      continue;
+    }
+    std::size_t corners = 0;
+    bool in_token = false;
+    for (std::size_t k = start + 1; k < line.size(); ++k) {
+      const bool space = line[k] == ' ' || line[k] == '\t' || line[k] == '\r';
+      corners += !space && !in_token;
+      in_token = !space;
+    }
+    if (corners > kMaxFaceCorners) {
+      r.fail("file", "face at line " + std::to_string(n) + " of " + file.string() + " has " + std::to_string(corners) +
+                         " corners; at most " + std::to_string(kMaxFaceCorners));
+    }
+  }
+}
+
 /// An OBJ mesh (z up unless y_up), scaled, rotated by yaw about z and moved to position.
 void readMeshes(const YamlReader& root, const fs::path& dir, WorldSpec& spec) {
   for (const YamlReader& r : root.children("meshes")) {
@@ -313,6 +344,7 @@ void readMeshes(const YamlReader& root, const fs::path& dir, WorldSpec& spec) {
     r.read("scale", scale, Range<double>{0.0, 1e4, true});
     r.read("y_up", y_up);
     r.read("on_ground", m.on_ground);
+    checkObjFile(r, file);
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;

@@ -2,6 +2,8 @@
 // errors a user sees, checked by their file:line text.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -185,6 +187,26 @@ TEST_F(WorldFile, NonFiniteAndRunawayValuesAreReportedAtTheirLine) {
   write("box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   e = errorOf(f);
   EXPECT_NE(e.find("meshes[0].scale: must be <= 10000"), std::string::npos) << e;
+}
+
+TEST_F(WorldFile, ObjFacesWithTooManyCornersAreRefused) {
+  // tinyobjloader's ear clipping is quadratic in the corners of a face: 40 000 took 5 s.
+  std::string obj;
+  char line[64];
+  for (int k = 0; k < 2000; ++k) {
+    std::snprintf(line, sizeof line, "v %.5f %.5f 0\n", std::cos(k * 0.00314), std::sin(k * 0.00314));
+    obj += line;
+  }
+  obj += "f";
+  for (int k = 1; k <= 2000; ++k) {
+    std::snprintf(line, sizeof line, " %d", k);
+    obj += line;
+  }
+  write("disc.obj", obj + "\n");
+  const auto f = write("w.yaml", std::string(kRoute) + "meshes:\n  - {file: disc.obj, material: concrete}\n");
+  const std::string e = errorOf(f);
+  EXPECT_NE(e.find("w.yaml:4:6: meshes[0].file: face at line 2001 of"), std::string::npos) << e;
+  EXPECT_NE(e.find("has 2000 corners; at most 1024"), std::string::npos) << e;
 }
 
 }  // namespace
