@@ -64,7 +64,7 @@ rtr::RadarScan boreasScan(int azimuths, int bins, std::uint64_t seed) {
 }
 
 void scenarioSeeds(const fs::path& src, const fs::path& out) {
-  for (const fs::path dir : {src / "scenarios", src / "scenarios" / "ci", src / "tests" / "data" / "scenarios"}) {
+  for (const auto& dir : {src / "scenarios", src / "scenarios" / "ci", src / "tests" / "data" / "scenarios"}) {
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.path().extension() == ".yaml") copyInto(out, e.path(), dir.filename().string() + "_" + e.path().filename().string());
     }

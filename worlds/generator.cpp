@@ -65,7 +65,7 @@ class Occupancy {
 class Builder {
  public:
   Builder(const WorldSpec& spec, WorldDescription& world, Centerline line, const Eigen::AlignedBox2d& area)
-      : spec_(spec), world_(world), line_(std::move(line)), route_tree_(line_.points()), occ_(area) {
+      : world_(world), line_(std::move(line)), route_tree_(line_.points()), occ_(area) {
     half_width_ = 0.5 * spec.route.robot_width_m;
     for (const auto& p : spec.terrain.patches) {
       if (p.flatten) paved_.push_back(&p.polygon);
@@ -124,7 +124,6 @@ class Builder {
   }
 
  private:
-  const WorldSpec& spec_;
   WorldDescription& world_;
   Centerline line_;
   KdTree<2> route_tree_;
