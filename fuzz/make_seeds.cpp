@@ -215,6 +215,19 @@ void mapSeeds(const fs::path& src, const fs::path& out) {
   rtr::mapping::saveMap(map, tiny);
 }
 
+void sweepSeeds(const fs::path& src, const fs::path& out) {
+  for (const auto& e : fs::directory_iterator(src / "scenarios" / "sweeps")) copyInto(out, e.path());
+  writeText(out / "random_search.yaml",
+            "name: random_seed\nscenarios: [../ci/short_repeat.yaml, ../ci/tiny_teach.yaml]\nseeds: [1, 2]\n"
+            "repeats: 1\nreport: false\nset: {recording.points: false}\n"
+            "random:\n  count: 4\n  seed: 9\n  params:\n"
+            "    autonomy.detector.bfar_b: {uniform: [250, 400]}\n"
+            "    autonomy.mpc.weights.position: {log_uniform: [2, 50]}\n"
+            "    autonomy.detector.training_cells: {integer: [40, 90]}\n"
+            "    autonomy.detector.method: {choice: [bfar, cacfar]}\n"
+            "rank: {metric: summary.gt_lateral_rmse_m, order: descending}\n");
+}
+
 void submapSeeds(const fs::path& out) {
   auto rng = rtr::makeRng(2, "fuzz/seeds/submap");
   int k = 0;
@@ -242,5 +255,6 @@ int main(int argc, char** argv) {
   radiateSeeds(src, out / "fuzz_radiate_png");
   mapSeeds(src, out / "fuzz_map_store");
   submapSeeds(out / "fuzz_submap_blob");
+  sweepSeeds(src, out / "fuzz_sweep");
   return 0;
 }

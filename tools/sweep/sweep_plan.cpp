@@ -16,6 +16,11 @@ namespace rtr::sweep {
 namespace fs = std::filesystem;
 namespace {
 
+/// Runs one sweep may expand to: a sweep file is user input, and a typo (count: 1000000000, a grid
+/// of 12 ten-value parameters) must give an error, not an expansion that exhausts memory. Sweeps
+/// of thousands of runs are the use; 100 000 runs take about a day on a 64-core node.
+constexpr double kMaxRuns = 100000;
+
 /// A value of a varied parameter with where it came from (for messages).
 struct Value {
   std::string text;
@@ -114,6 +119,9 @@ std::vector<Value> drawValues(const sim::YamlReader& dist, int count, std::uint6
   if (kind == "integer") {
     const auto b = dist.require<std::vector<long long>>(kind);
     if (b.size() != 2 || b[0] > b[1]) dist.fail(kind, "expected [lo, hi] with lo <= hi");
+    // Bounded so that hi - lo + 1 cannot overflow (it did for [-9e18, 9e18]).
+    constexpr long long kLimit = 1LL << 53;
+    if (b[0] < -kLimit || b[1] > kLimit) dist.fail(kind, "expected bounds within +/-2^53");
     const auto span = static_cast<std::uint64_t>(b[1] - b[0]) + 1;
     for (int i = 0; i < count; ++i) {
       push(std::to_string(b[0] + static_cast<long long>(rng.below(span))));
@@ -134,7 +142,7 @@ std::vector<Value> drawValues(const sim::YamlReader& dist, int count, std::uint6
 }
 
 std::vector<Parameter> readRandom(const sim::YamlReader& random, int& sets) {
-  sets = random.require<int>("count", sim::Range<int>::atLeast(1));
+  sets = random.require<int>("count", sim::Range<int>::between(1, static_cast<int>(kMaxRuns)));
   const auto seed = random.require<unsigned long long>("seed");
   const sim::YamlReader params = random.child("params");
   std::vector<Parameter> out;
@@ -148,7 +156,14 @@ std::vector<Parameter> readRandom(const sim::YamlReader& random, int& sets) {
 }
 
 /// Parameter sets as indices into each parameter's values (grid: the last varies fastest).
-std::vector<std::vector<std::size_t>> gridSets(const std::vector<Parameter>& params) {
+std::vector<std::vector<std::size_t>> gridSets(const std::vector<Parameter>& params,
+                                               const sim::YamlReader& grid) {
+  double combinations = 1.0;
+  for (const Parameter& p : params) combinations *= static_cast<double>(p.values.size());
+  if (combinations > kMaxRuns) {
+    grid.fail("", "has " + formatNumber(combinations) + " combinations; at most " + formatNumber(kMaxRuns) +
+                      " runs per sweep");
+  }
   std::vector<std::vector<std::size_t>> sets{{}};
   for (const Parameter& p : params) {
     std::vector<std::vector<std::size_t>> next;
@@ -264,12 +279,14 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
   std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
   if (std::vector<unsigned long long> list; root.read("seeds", list)) {
     if (list.empty()) root.fail("seeds", "expected a non-empty list of seeds");
+    if (static_cast<double>(list.size()) > kMaxRuns) {
+      root.fail("seeds", "has " + std::to_string(list.size()) + " seeds; at most " + formatNumber(kMaxRuns));
+    }
     seeds.clear();
+    std::set<unsigned long long> seen;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      for (std::size_t k = 0; k < i; ++k) {
-        if (list[k] == list[i]) {
-          root.fail("seeds", "seed " + std::to_string(list[i]) + " is listed twice");
-        }
+      if (!seen.insert(list[i]).second) {
+        root.fail("seeds", "seed " + std::to_string(list[i]) + " is listed twice");
       }
       seeds.emplace_back(list[i]);
     }
@@ -302,7 +319,7 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
   std::vector<std::vector<std::size_t>> sets = {{}};
   if (grid) {
     params = readGrid(*grid);
-    sets = gridSets(params);
+    sets = gridSets(params, *grid);
   } else if (random) {
     int count = 0;
     params = readRandom(*random, count);
@@ -335,6 +352,12 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
   root.finish();
 
   // Expansion: parameter set, then scenario, then seed.
+  const double runs = static_cast<double>(sets.size()) * static_cast<double>(scenario_files.size()) *
+                      static_cast<double>(seeds.size());
+  if (runs > kMaxRuns) {
+    root.fail("", "expands to " + formatNumber(runs) + " runs (parameter sets x scenarios x seeds); at most " +
+                      formatNumber(kMaxRuns));
+  }
   plan.param_sets = static_cast<int>(sets.size());
   for (std::size_t p = 0; p < sets.size(); ++p) {
     std::vector<Override> values;

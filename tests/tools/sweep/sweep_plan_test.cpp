@@ -296,5 +296,26 @@ TEST(SweepPlan, BadSweepFilesSayWhereAndWhat) {
   EXPECT_EQ(errorOf(S + "grid: [1, 2\n"), F + ":3:1: YAML syntax error: end of sequence flow not found");
 }
 
+TEST(SweepPlan, RunawaySweepsAreRefusedBeforeExpanding) {
+  // These allocated gigabytes (a count of 2^31 - 1, a grid of 10^12 combinations) or overflowed
+  // (hi - lo + 1 of a full-range integer parameter) before the limits.
+  const std::string F = kFile;
+  const std::string S = "scenarios: [../ci/short_repeat.yaml]\n";
+  EXPECT_EQ(errorOf(S + "random: {count: 2147483647, seed: 1, params: {a.b: {choice: [1]}}}\n"),
+            F + ":2:10: random.count: must be <= 100000, got 2147483647");
+  std::string grid = S + "grid:\n";
+  for (int k = 0; k < 12; ++k) grid += "  autonomy.p" + std::to_string(k) + ": [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n";
+  EXPECT_EQ(errorOf(grid), F + ":3:3: grid: has 1e+12 combinations; at most 100000 runs per sweep");
+  EXPECT_EQ(errorOf(S + "random: {count: 3, seed: 1, params: {autonomy.detector.training_cells: "
+                        "{integer: [-9000000000000000000, 9000000000000000000]}}}\n"),
+            F + ":2:73: random.params.autonomy.detector.training_cells.integer: expected bounds within +/-2^53");
+  std::string seeds = S + "seeds: [";
+  for (int k = 0; k < 400; ++k) seeds += std::to_string(k) + ", ";
+  seeds += "400]\ngrid:\n  autonomy.a: [";
+  for (int k = 0; k < 300; ++k) seeds += std::to_string(k) + ", ";
+  seeds += "1000]\n";
+  EXPECT_EQ(errorOf(seeds), F + ":1:1: expands to 120701 runs (parameter sets x scenarios x seeds); at most 100000");
+}
+
 }  // namespace
 }  // namespace rtr::sweep
