@@ -5,6 +5,7 @@
 
 #include "autonomy/common/config_error.hpp"
 #include "sim/autonomy_config.hpp"
+#include "sim/file_status.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -235,8 +236,9 @@ Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::
   std::filesystem::path world_path(world);
   if (world_path.is_relative()) world_path = file.parent_path() / world_path;
   world_path = world_path.lexically_normal();
-  if (!std::filesystem::is_regular_file(world_path)) {
-    root.fail("world", "world file not found: " + world_path.string());
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(world_path, ec)) {
+    root.fail("world", "world file not found: " + world_path.string() + notFoundReason(ec));
   }
   sc.world_file = std::filesystem::absolute(world_path);
 

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sim/file_status.hpp"
 #include "sim/yaml_reader.hpp"
 #include "worlds/generator.hpp"
 
@@ -335,7 +336,10 @@ void readMeshes(const YamlReader& root, const fs::path& dir, WorldSpec& spec) {
     m.name = r.has("name") ? r.require<std::string>("name") : file.stem().string();
     m.material = r.require<std::string>("material");
     r.validate(Check{[&] { worlds::checkMaterialName(spec.materials, m.material, "material"); }});
-    if (!fs::exists(file)) r.fail("file", "mesh file not found: " + file.string());
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+      r.fail("file", "mesh file not found: " + file.string() + notFoundReason(ec));
+    }
     std::vector<double> position{0.0, 0.0, 0.0};
     double yaw_deg = 0.0, scale = 1.0;
     bool y_up = false;

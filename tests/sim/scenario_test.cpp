@@ -95,6 +95,29 @@ TEST_F(ScenarioFiles, MissingWorldFileIsReported) {
                             (dir_ / "worlds/nope.yaml").string());
 }
 
+// A world name the file system refuses (a component over 255 bytes) is a missing world file, not
+// an escaped std::filesystem::filesystem_error.
+TEST_F(ScenarioFiles, WorldNameTooLongForTheFileSystemIsReported) {
+  const std::string name(300, 'w');
+  const fs::path f =
+      write("longname.yaml", "seed: 1\nworld: " + name + ".yaml\nphases: [{kind: teach}]\n");
+  EXPECT_EQ(errorOf(f), f.string() + ":2:1: world: world file not found: " +
+                            (dir_ / (name + ".yaml")).string() + " (File name too long)");
+}
+
+// Found by fuzz_scenario (tests/data/fuzz_regressions/fuzz_scenario/): the same, in a mangled file.
+TEST_F(ScenarioFiles, FuzzRegressionWorldNameTooLong) {
+  const fs::path src = fs::path(RTR_SOURCE_DIR) /
+                       "tests/data/fuzz_regressions/fuzz_scenario/world_name_too_long.yaml";
+  const fs::path f = dir_ / "a" / "b" / "c" / "scenario.yaml";
+  fs::create_directories(f.parent_path());
+  fs::copy_file(src, f);
+  const std::string e = errorOf(f);
+  EXPECT_NE(e.find(f.string() + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find(": world: world file not found: "), std::string::npos) << e;
+  EXPECT_NE(e.find("(File name too long)"), std::string::npos) << e;
+}
+
 TEST_F(ScenarioFiles, NegativeSpeedIsReported) {
   const fs::path f = write("negative.yaml",
                            "world: world.yaml\n"

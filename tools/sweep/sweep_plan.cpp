@@ -10,6 +10,7 @@
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/common/random.hpp"
 #include "sim/scenario.hpp"
+#include "sim/file_status.hpp"
 #include "sim/yaml_reader.hpp"
 
 namespace rtr::sweep {
@@ -265,8 +266,11 @@ SweepPlan parseSweepPlan(const std::string& text, const fs::path& file) {
   std::vector<fs::path> scenario_files;
   for (const Value& s : scenarios) {
     const fs::path p = fs::absolute(file.parent_path() / s.text).lexically_normal();
-    if (!fs::is_regular_file(p)) {
-      throw ConfigError(s.key_path, "scenario file not found: " + p.string(), s.location);
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      throw ConfigError(s.key_path,
+                        "scenario file not found: " + p.string() + sim::notFoundReason(ec),
+                        s.location);
     }
     for (std::size_t k = 0; k < scenario_files.size(); ++k) {
       if (scenario_files[k] == p) {

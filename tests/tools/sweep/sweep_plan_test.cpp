@@ -236,6 +236,10 @@ TEST(SweepPlan, BadSweepFilesSayWhereAndWhat) {
   EXPECT_EQ(errorOf("scenarios: [../ci/nope.yaml]\n"),
             F + ":1:13: scenarios[0]: scenario file not found: " + RTR_SOURCE_DIR +
                 "/scenarios/ci/nope.yaml");
+  const std::string long_name(300, 's');
+  EXPECT_EQ(errorOf("scenarios: [" + long_name + ".yaml]\n"),
+            F + ":1:13: scenarios[0]: scenario file not found: " + RTR_SOURCE_DIR +
+                "/scenarios/sweeps/" + long_name + ".yaml (File name too long)");
   EXPECT_EQ(errorOf("scenarios: [../ci/short_repeat.yaml, ../ci/../ci/short_repeat.yaml]\n"),
             F + ":1:38: scenarios[1]: listed twice (also scenarios[0])");
   EXPECT_EQ(errorOf(S + "grdi: {a.b: [1]}\n"),
