@@ -5,6 +5,7 @@
 // the teach path (ground truth and T&R-estimated lateral errors), a start 1 m off the path halts
 // with an intervention, same inputs give identical commands, the state machine and bad config.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,7 +34,8 @@ const eval::SyntheticScene& scene() {
 }
 
 std::filesystem::path tempMap(const std::string& name) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "rtr_navigation_test";
+  const auto dir = std::filesystem::path(testing::TempDir()) /
+                   ("rtr_navigation_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::filesystem::remove(p);

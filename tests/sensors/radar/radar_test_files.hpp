@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for the radar file tests: a per-test scratch folder and small synthetic scans.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,8 @@
 namespace rtr::sensors::test {
 
 inline std::filesystem::path scratchDir(const std::string& name) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) / ("rtr_radar_io_" + name);
+  const auto dir = std::filesystem::path(::testing::TempDir()) /
+                   ("rtr_radar_io_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

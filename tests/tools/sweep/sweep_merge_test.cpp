@@ -2,6 +2,7 @@
 #include "tools/sweep/sweep_merge.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 
@@ -18,7 +19,7 @@ class SweepMergeTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::path(::testing::TempDir()) /
-           ("rtr_sweep_merge_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("rtr_sweep_merge_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     // 3 parameter sets x 2 seeds.
     plan_ = parseSweepPlan("scenarios: [../ci/short_repeat.yaml]\nseeds: [1, 2]\ngrid:\n"
