@@ -5,8 +5,12 @@
 #include "tools/sweep/sweep_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <sstream>
 
@@ -21,7 +25,8 @@ const std::string kFile = std::string(RTR_SOURCE_DIR) + "/scenarios/sweeps/test_
 
 std::string paramOf(const SweepRun& run) { return run.params.front().second; }
 
-// bfar_b = 999 fails with a message on stderr (exit 3), 777 is killed by SIGKILL; other runs score
+// bfar_b = 999 fails with a message on stderr (exit 3), 777 is killed by SIGKILL, 555 hangs after
+// making its partial directory while the file sweep/hang exists; other runs score
 // gt_lateral_rmse_m = b / 1000 + seed / 100000.
 const char* kFakeRtr = R"(#!/bin/sh
 out=""; b=""; seed=0
@@ -37,6 +42,7 @@ echo "$seed $b" >> "$(dirname "$out")/../calls.txt"
 echo "warming up"
 if [ "$b" = 999 ]; then echo "first line" >&2; echo "something broke for b=999" >&2; exit 3; fi
 if [ "$b" = 777 ]; then kill -9 $$; fi
+if [ "$b" = 555 ] && [ -e "$(dirname "$out")/../hang" ]; then mkdir "$out.partial-$$"; sleep 60; fi
 mkdir "$out.partial-$$" || exit 4
 printf '{"scenario": "short_repeat", "seed": %s, "summary": {"gt_lateral_rmse_m": %s.%03d%02d, "interventions": 1, "completed": true, "counters": {"halts": 2}}, "timing": {"summary": {"wall_time_s": 0.5}}}\n' "$seed" 0 "$b" "$seed" > "$out.partial-$$/metrics.json"
 mv "$out.partial-$$" "$out"
@@ -46,7 +52,7 @@ class SweepRunnerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::path(::testing::TempDir()) /
-           ("rtr_sweep_runner_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("rtr_sweep_runner_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fake_ = dir_ / "fake_rtr.sh";
@@ -145,6 +151,54 @@ TEST_F(SweepRunnerTest, LeftoversOfAnInterruptedRunAreClearedAndTheRunRedone) {
   EXPECT_TRUE(runComplete(sweep_dir_, p.runs[1]));
   EXPECT_FALSE(fs::exists(runs / (p.runs[1].id + ".partial-12345")));
   EXPECT_EQ(calls(), 3);
+}
+
+// The whole sweep dies (SIGKILL of its process group, as when a node or a Slurm job is killed) in
+// the middle of a run: running it again finishes only the runs that were missing.
+TEST_F(SweepRunnerTest, ARerunOfAKilledSweepFinishesOnlyTheMissingRuns) {
+  const SweepPlan p = plan("250, 300, 555, 350");
+  ASSERT_EQ(p.runs.size(), 8u);
+  fs::create_directories(sweep_dir_);
+  std::ofstream(sweep_dir_ / "hang") << "";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::setpgid(0, 0);
+    try {
+      runSweep(p, options(1));
+    } catch (...) {
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  ::setpgid(child, child);  // both sides, so that the group exists before the kill
+  // Wait until a 555 run hangs, then kill the runner and its runs together.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read(sweep_dir_ / "calls.txt").find(" 555\n") == std::string::npos) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no 555 run started";
+    ::usleep(20000);
+  }
+  ::usleep(200000);  // the hanging run has made its partial directory
+  ASSERT_EQ(::kill(-child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  fs::remove(sweep_dir_ / "hang");
+
+  int complete = 0;
+  for (const SweepRun& r : p.runs) complete += runComplete(sweep_dir_, r) ? 1 : 0;
+  ASSERT_GT(complete, 0);
+  ASSERT_LT(complete, 8);
+  const int calls_before = calls();
+  const RunnerResult again = runSweep(p, options(2));
+  EXPECT_EQ(again.skipped, complete);
+  EXPECT_EQ(again.done, 8 - complete);
+  EXPECT_EQ(again.failed, 0);
+  EXPECT_EQ(calls() - calls_before, 8 - complete);
+  for (const SweepRun& r : p.runs) EXPECT_TRUE(runComplete(sweep_dir_, r)) << r.id;
+  for (const auto& e : fs::directory_iterator(sweep_dir_ / "runs")) {
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+  }
 }
 
 TEST_F(SweepRunnerTest, AShardRunsOnlyItsRunsAndTheShardsTogetherRunEverything) {
