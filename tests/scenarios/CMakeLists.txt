@@ -19,6 +19,8 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
 endforeach()
 rtr_add_test(closed_loop_scenario_test SOURCES closed_loop_scenario_test.cpp DEPS rtr_sim
   LABELS scenario)
+rtr_add_test(closed_loop_faults_scenario_test SOURCES closed_loop_faults_scenario_test.cpp DEPS rtr_sim
+  LABELS scenario slow)
 foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
   add_test(NAME run.${route}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml

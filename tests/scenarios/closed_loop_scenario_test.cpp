@@ -1,45 +1,12 @@
 // The closed loop through the real models (world file, Embree radar, gyro, GPS, Bullet Warthog,
 // the whole autonomy stack): scenarios/ci/short_repeat.yaml completes both repeats autonomously
-// within the field paper's error class and is deterministic; scenarios/ci/faults.yaml shows each
-// injected fault's written-down behaviour (keep going, or halt with an intervention) and never
-// leaves the corridor by more than 0.1 m while the Navigator drives.
-#include <gtest/gtest.h>
-
-#include <fstream>
-#include <sstream>
-
-#include "sim/scenario.hpp"
-#include "sim/session.hpp"
+// within the field paper's error class and is deterministic. The faults scenario is in
+// closed_loop_faults_scenario_test.cpp.
+#include "tests/scenarios/closed_loop.hpp"
 
 namespace rtr::sim {
 namespace {
-namespace fs = std::filesystem;
-
-const fs::path kRepo = RTR_SOURCE_DIR;
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / "rtr_closed_loop_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
-}
-
-std::string readFile(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-nlohmann::json readJson(const fs::path& f) { return nlohmann::json::parse(readFile(f)); }
-
-SessionResult run(const fs::path& scenario_file, const fs::path& out) {
-  const Scenario sc = loadScenario(scenario_file);
-  SessionOptions options;
-  options.output = out;
-  options.software_version = "test";
-  return runSession(sc, options);
-}
+using namespace rtr::sim::test;
 
 TEST(ClosedLoop, ShortRepeatIsAutonomousAccurateAndDeterministic) {
   const fs::path file = kRepo / "scenarios/ci/short_repeat.yaml";
@@ -90,38 +57,6 @@ TEST(ClosedLoop, ShortRepeatIsAutonomousAccurateAndDeterministic) {
                         "repeat_1/points.csv", "teach/gps.csv"}) {
     EXPECT_EQ(readFile(a / f), readFile(b / f)) << f;
   }
-}
-
-TEST(ClosedLoop, FaultsBehaveAsWrittenDown) {
-  const fs::path out = scratch("faults");
-  const SessionResult r = run(kRepo / "scenarios/ci/faults.yaml", out);
-  ASSERT_EQ(r.status, RunStatus::kFinished);
-  ASSERT_EQ(r.repeats.size(), 9u);
-  // label -> (interventions expected, the counter that shows the fault was injected)
-  const std::map<std::string, std::pair<int, std::string>> expected = {
-      {"radar dropout", {0, "fault_radar_dropped"}},
-      {"corrupted scans", {0, "fault_radar_corrupted"}},
-      {"gyro bias step", {0, "fault_gyro_biased"}},
-      {"gyro dropout", {0, "fault_gyro_dropped"}},
-      {"gps outage", {0, "fault_gps_blocked"}},
-      {"nan command", {0, "rejected_commands"}},
-      {"start 0.8 m off", {1, "halts"}},
-      {"low friction", {0, "world_edits"}},
-      {"car moved", {0, "world_edits"}},
-  };
-  for (const RepeatScore& rep : r.repeats) {
-    SCOPED_TRACE(rep.label);
-    ASSERT_EQ(expected.count(rep.label), 1u);
-    const auto& [interventions, counter] = expected.at(rep.label);
-    EXPECT_TRUE(rep.completed) << rep.outcome;
-    EXPECT_EQ(rep.interventions, interventions);
-    EXPECT_GT(rep.counters.at(counter), 0);
-    EXPECT_EQ(rep.corridor_breaches, 0);
-    EXPECT_LT(rep.gt().rmse_m, interventions == 0 ? 0.25 : 1.0);
-  }
-  // Dropped scans (20% and a 2 s burst) reach the stack as gaps, not as failures.
-  EXPECT_GE(r.repeats[0].counters.at("fault_radar_dropped"), 15);
-  EXPECT_EQ(r.repeats[5].counters.at("fault_nan_commands"), 2);
 }
 
 }  // namespace
