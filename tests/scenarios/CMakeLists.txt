@@ -27,3 +27,12 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(run.${route} PROPERTIES LABELS long TIMEOUT 7200)
 endforeach()
+# Nothing lost on a crash: rtr run and rtr dataset SIGKILLed at 50 seeded random moments each
+# (tens of minutes: labels kill and long, not in the default set).
+add_test(NAME kill.run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_loop_test.sh $<TARGET_FILE:rtr> run scenarios/ci/short_repeat.yaml 50 12
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME kill.dataset
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_loop_test.sh $<TARGET_FILE:rtr> dataset scenarios/ci/short_teach.yaml 50 13
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(kill.run kill.dataset PROPERTIES LABELS "kill;long" TIMEOUT 7200)
