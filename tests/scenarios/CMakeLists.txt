@@ -19,8 +19,10 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
 endforeach()
 rtr_add_test(closed_loop_scenario_test SOURCES closed_loop_scenario_test.cpp DEPS rtr_sim
   LABELS scenario)
+# One label only (gtest_discover_tests passes a list of labels on as separate properties): slow is a
+# scenario test of minutes, in the default set but not in the sanitizer job.
 rtr_add_test(closed_loop_faults_scenario_test SOURCES closed_loop_faults_scenario_test.cpp DEPS rtr_sim
-  LABELS scenario slow)
+  LABELS slow)
 foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
   add_test(NAME run.${route}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml

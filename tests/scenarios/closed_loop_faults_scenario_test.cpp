@@ -1,7 +1,7 @@
 // The closed loop under injected faults: scenarios/ci/faults.yaml shows each injected fault's
 // written-down behaviour (keep going, or halt with an intervention) and never leaves the corridor
-// by more than 0.1 m while the Navigator drives. Nine repeats (minutes): label slow besides
-// scenario, so it stays out of the sanitizer job (tools/test --sanitize).
+// by more than 0.1 m while the Navigator drives. Nine repeats (minutes): label slow, so that it
+// runs in the default set but not in the sanitizer job (tools/test --sanitize).
 #include <map>
 
 #include "tests/scenarios/closed_loop.hpp"
