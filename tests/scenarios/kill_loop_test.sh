@@ -4,8 +4,9 @@
 #   - DIR exists only if the process got as far as the final rename, and then it is complete
 #     (run: metrics.json that parses, table.md, scenario.yaml, map.sqlite; dataset: metadata.yaml,
 #     one radar PNG per line of applanix/radar_poses.csv); nothing else is left beside it;
-#   - otherwise at most DIR.partial-<pid> is left, with no metrics.json (run) or metadata.yaml
-#     (dataset) that would make it look complete;
+#   - otherwise at most DIR.partial-<pid> is left: its name marks it incomplete (a dataset's has no
+#     metadata.yaml either; a run's may hold metrics.json, which the report reads before the
+#     rename, so only the name tells);
 #   - run: a map.sqlite left in the partial directory opens (`rtr map info --json`) and holds at
 #     least every vertex a reader saw committed while the process was still running.
 # The first iteration runs to the end (no kill) to measure the wall time T; the kill moments are
@@ -54,7 +55,6 @@ check_partial() { # iteration dir pid seen_vertices
   local i=$1 d=$2 p=$3 seen=$4
   [[ -d $d.partial-$p ]] || return 0  # killed before the directory was made
   if [[ $mode == run ]]; then
-    [[ -e $d.partial-$p/metrics.json ]] && failure "$i" "partial run has metrics.json"
     if [[ -e $d.partial-$p/map.sqlite ]]; then
       local n
       n=$(vertices "$d.partial-$p/map.sqlite")
