@@ -19,6 +19,10 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
 endforeach()
 rtr_add_test(closed_loop_scenario_test SOURCES closed_loop_scenario_test.cpp DEPS rtr_sim
   LABELS scenario)
+# One label only (gtest_discover_tests passes a list of labels on as separate properties): slow is a
+# scenario test of minutes, in the default set but not in the sanitizer job.
+rtr_add_test(closed_loop_faults_scenario_test SOURCES closed_loop_faults_scenario_test.cpp DEPS rtr_sim
+  LABELS slow)
 foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
   add_test(NAME run.${route}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/route_run_test.sh $<TARGET_FILE:rtr> scenarios/${route}.yaml
@@ -41,3 +45,12 @@ foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(soak.${route} PROPERTIES LABELS "soak;long" TIMEOUT 14400)
 endforeach()
+# Nothing lost on a crash: rtr run and rtr dataset SIGKILLed at 50 seeded random moments each
+# (tens of minutes: labels kill and long, not in the default set).
+add_test(NAME kill.run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_loop_test.sh $<TARGET_FILE:rtr> run scenarios/ci/short_repeat.yaml 50 12
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME kill.dataset
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_loop_test.sh $<TARGET_FILE:rtr> dataset scenarios/ci/short_teach.yaml 50 13
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(kill.run kill.dataset PROPERTIES LABELS "kill;long" TIMEOUT 7200)

@@ -236,6 +236,10 @@ TEST(SweepPlan, BadSweepFilesSayWhereAndWhat) {
   EXPECT_EQ(errorOf("scenarios: [../ci/nope.yaml]\n"),
             F + ":1:13: scenarios[0]: scenario file not found: " + RTR_SOURCE_DIR +
                 "/scenarios/ci/nope.yaml");
+  const std::string long_name(300, 's');
+  EXPECT_EQ(errorOf("scenarios: [" + long_name + ".yaml]\n"),
+            F + ":1:13: scenarios[0]: scenario file not found: " + RTR_SOURCE_DIR +
+                "/scenarios/sweeps/" + long_name + ".yaml (File name too long)");
   EXPECT_EQ(errorOf("scenarios: [../ci/short_repeat.yaml, ../ci/../ci/short_repeat.yaml]\n"),
             F + ":1:38: scenarios[1]: listed twice (also scenarios[0])");
   EXPECT_EQ(errorOf(S + "grdi: {a.b: [1]}\n"),
@@ -294,6 +298,27 @@ TEST(SweepPlan, BadSweepFilesSayWhereAndWhat) {
   EXPECT_EQ(errorOf(S + "rank: {order: up}\n"),
             F + ":2:8: rank.order: expected ascending or descending, got \"up\"");
   EXPECT_EQ(errorOf(S + "grid: [1, 2\n"), F + ":3:1: YAML syntax error: end of sequence flow not found");
+}
+
+TEST(SweepPlan, RunawaySweepsAreRefusedBeforeExpanding) {
+  // These allocated gigabytes (a count of 2^31 - 1, a grid of 10^12 combinations) or overflowed
+  // (hi - lo + 1 of a full-range integer parameter) before the limits.
+  const std::string F = kFile;
+  const std::string S = "scenarios: [../ci/short_repeat.yaml]\n";
+  EXPECT_EQ(errorOf(S + "random: {count: 2147483647, seed: 1, params: {a.b: {choice: [1]}}}\n"),
+            F + ":2:10: random.count: must be <= 100000, got 2147483647");
+  std::string grid = S + "grid:\n";
+  for (int k = 0; k < 12; ++k) grid += "  autonomy.p" + std::to_string(k) + ": [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n";
+  EXPECT_EQ(errorOf(grid), F + ":3:3: grid: has 1e+12 combinations; at most 100000 runs per sweep");
+  EXPECT_EQ(errorOf(S + "random: {count: 3, seed: 1, params: {autonomy.detector.training_cells: "
+                        "{integer: [-9000000000000000000, 9000000000000000000]}}}\n"),
+            F + ":2:73: random.params.autonomy.detector.training_cells.integer: expected bounds within +/-2^53");
+  std::string seeds = S + "seeds: [";
+  for (int k = 0; k < 400; ++k) seeds += std::to_string(k) + ", ";
+  seeds += "400]\ngrid:\n  autonomy.a: [";
+  for (int k = 0; k < 300; ++k) seeds += std::to_string(k) + ", ";
+  seeds += "1000]\n";
+  EXPECT_EQ(errorOf(seeds), F + ":1:1: expands to 120701 runs (parameter sets x scenarios x seeds); at most 100000");
 }
 
 }  // namespace
