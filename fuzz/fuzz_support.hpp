@@ -9,8 +9,8 @@
 // - repairPngCrcs(): recomputes the CRC of every complete PNG chunk, so that mutated pixel data
 //   reaches the decoder instead of stopping at the (already tested) CRC check.
 #include <unistd.h>
+#include <zlib.h>
 
-#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -88,20 +88,9 @@ bool expectOnly(F&& f) {
   }
 }
 
-/// CRC-32 of the PNG specification (ISO/IEC 15948 Annex D).
+/// CRC-32 of the PNG specification (ISO/IEC 15948 Annex D): zlib's.
 inline std::uint32_t pngCrc(const std::uint8_t* p, std::size_t n) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xffu] ^ (c >> 8);
-  return c ^ 0xffffffffu;
+  return static_cast<std::uint32_t>(::crc32(::crc32(0L, Z_NULL, 0), p, static_cast<uInt>(n)));
 }
 
 /// Rewrites the CRC of every chunk that fits in `png` (after the 8-byte signature); true when any

@@ -35,20 +35,9 @@ std::uint32_t readBigEndian32(const std::uint8_t* p) {
          std::uint32_t{p[3]};
 }
 
-// CRC-32 of the PNG specification (ISO/IEC 15948 Annex D), over chunk type and data.
-std::uint32_t crc32(const std::uint8_t* data, std::size_t n) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xffu] ^ (c >> 8);
-  return c ^ 0xffffffffu;
+// CRC-32 of the PNG specification (ISO/IEC 15948 Annex D), over chunk type and data: zlib's.
+std::uint32_t pngCrc(const std::uint8_t* data, std::size_t n) {
+  return static_cast<std::uint32_t>(::crc32(::crc32(0L, Z_NULL, 0), data, static_cast<uInt>(n)));
 }
 
 const char* colourTypeName(int colour_type) {
@@ -89,7 +78,7 @@ void checkPngStructure(const std::filesystem::path& path, const std::vector<std:
                      std::to_string(bytes.size()));
     }
     const std::uint32_t stored_crc = readBigEndian32(&bytes[pos + 8 + length]);
-    if (crc32(&bytes[pos + 4], length + 4) != stored_crc) {
+    if (pngCrc(&bytes[pos + 4], length + 4) != stored_crc) {
       fail(path, "corrupt PNG: CRC mismatch in chunk " + type + " at byte " + std::to_string(pos));
     }
     if (!seen_header) {
@@ -173,9 +162,7 @@ void closeChunk(std::vector<std::uint8_t>& out, std::size_t start, const char* t
     out[start + i] = static_cast<std::uint8_t>(length >> (24 - 8 * i));
     out[start + 4 + i] = static_cast<std::uint8_t>(type[i]);
   }
-  const uLong crc =
-      ::crc32(::crc32(0L, Z_NULL, 0), out.data() + start + 4, static_cast<uInt>(length + 4));
-  putBigEndian32(out, static_cast<std::uint32_t>(crc));
+  putBigEndian32(out, pngCrc(out.data() + start + 4, length + 4));
 }
 
 // zlib's Huffman-only deflate (level 1, Z_HUFFMAN_ONLY: speckle has no repeats worth searching
