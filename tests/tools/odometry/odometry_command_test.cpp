@@ -12,6 +12,7 @@
 
 #include "sensors/radar/boreas_png.hpp"
 #include "tools/eval/synthetic_scene.hpp"
+#include "tests/tools/rtr_process.hpp"
 
 namespace rtr {
 namespace {
@@ -111,19 +112,8 @@ void writeDataset(const fs::path& dir) {
   std::ofstream(dir / "calib/T_robot_radar.txt") << "1 0 0 0\n0 1 0 0\n0 0 1 1.2\n0 0 0 1\n";
 }
 
-struct CommandRun {
-  int exit_code;
-  std::string out;
-};
-CommandRun rtr(const std::string& args) {
-  const std::string cmd = std::string(RTR_BINARY) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using rtr::test::CommandRun;
+using rtr::test::rtr;
 
 class OdometryCommandTest : public ::testing::Test {
  protected:

@@ -12,25 +12,15 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "tests/tools/rtr_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kFixture = fs::path(RTR_SOURCE_DIR) / "tests/data/runs/render_run";
 
-struct CommandRun {
-  int exit_code;
-  std::string out;
-};
-
-CommandRun rtr(const std::string& args) {
-  const std::string cmd = std::string(RTR_BINARY) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using rtr::test::CommandRun;
+using rtr::test::rtr;
 
 class RenderCommandTest : public ::testing::Test {
  protected:
