@@ -200,13 +200,8 @@ void fillHit(const RTCRayHit& rh, const std::vector<worlds::MaterialId>& geometr
 }  // namespace
 
 RayHit EmbreeScene::intersect(const Ray& ray) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  fillRay(ray, rh);
-  rtcIntersect1(impl_->scene, &ctx, &rh);
   RayHit out;
-  fillHit(rh, impl_->geometry_material, out);
+  intersectMany(&ray, 1, &out);
   return out;
 }
 
