@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+
+#include <unistd.h>
 
 #include "autonomy/common/config_error.hpp"
 #include "sim/world_file.hpp"
@@ -18,10 +21,12 @@ namespace fs = std::filesystem;
 class WorldFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::current_path() / "world_file_test_data" /
+    // Per process and per test, under the temporary directory: never inside the source tree.
+    dir_ = fs::temp_directory_path() / ("rtr_world_file_test_" + std::to_string(::getpid())) /
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(dir_);
   }
+  void TearDown() override { fs::remove_all(dir_.parent_path()); }
   fs::path write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;

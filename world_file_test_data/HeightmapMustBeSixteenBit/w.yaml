@@ -1,5 +1,0 @@
-route:
-  points: [[-20, -15], [20, -15], [20, 15], [-20, 15]]
-terrain:
-  heightmap:
-    file: bytes.png

@@ -1,4 +1,0 @@
-route:
-  points: [[-20, -15], [20, -15], [20, 15], [-20, 15]]
-terrain:
-  heightmap: {file: small.png, cell_m: 1}
