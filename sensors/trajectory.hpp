@@ -7,6 +7,8 @@
 
 namespace rtr::sensors {
 
+/// Implementations may block in poseAt()/twistAt() until t has been simulated (sim::TruthWindow,
+/// read by a render worker while the physics is still stepping); readers ask in time order.
 class Trajectory {
  public:
   virtual ~Trajectory() = default;

@@ -30,16 +30,18 @@ RenderPool::~RenderPool() {
 RenderedScan RenderPool::render(RadarSensor& radar, const Job& job) const {
   RenderedScan out;
   out.index = job.index;
-  out.scan = radar.scan(job.window, job.start, job.index);
-  out.truth_at_stamp = job.window.at(out.scan.stamp);
-  if (after_) after_(out);
+  out.scan = radar.scan(*job.window, job.start, job.index);
+  out.truth_at_stamp = job.window->at(out.scan.stamp);
+  out.abandoned = job.window->abandoned();
+  if (after_ && !out.abandoned) after_(out);
   return out;
 }
 
-void RenderPool::submit(std::int64_t index, Time start, TruthHistory window) {
+void RenderPool::submit(std::int64_t index, Time start, std::shared_ptr<const TruthWindow> window) {
   if (index != next_submit_) std::abort();  // broken invariant: scans are submitted in order
   ++next_submit_;
   if (!threaded_) {
+    if (!window->complete()) std::abort();  // broken invariant: it would wait for itself
     RenderedScan r = render(*radars_.front(), Job{index, start, std::move(window)});
     std::lock_guard lock(mutex_);
     done_.emplace(index, std::move(r));

@@ -2,8 +2,10 @@
 // RenderPool: renders radar scans on worker threads while the physics keeps stepping (DESIGN.md §6:
 // work that does not depend on each other overlaps in time). Each worker owns one RadarSensor and
 // renders a fixed share of the scans (scan i goes to worker i mod N, in order), so the output does
-// not depend on thread timing. A job carries its own copy of the truth window it reads. Results are
-// taken back in scan order. With zero workers scans are rendered on the calling thread.
+// not depend on thread timing. A job reads its own TruthWindow, which may still be growing (the
+// worker then casts each azimuth as soon as the physics has reached its time). Results are taken
+// back in scan order. With zero workers scans are rendered on the calling thread (their windows
+// must then be complete).
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "sim/sensor_interfaces.hpp"
+#include "sim/truth_window.hpp"
 
 namespace rtr::sim {
 
@@ -23,6 +26,8 @@ struct RenderedScan {
   std::int64_t index = 0;
   RadarScan scan;
   TruthSample truth_at_stamp;  ///< True robot state at scan.stamp (the middle azimuth).
+  /// The run ended before the scan's last azimuth (TruthWindow::abandon): not a scan, drop it.
+  bool abandoned = false;
 };
 
 class RenderPool {
@@ -39,8 +44,9 @@ class RenderPool {
   RenderPool(const RenderPool&) = delete;
   RenderPool& operator=(const RenderPool&) = delete;
 
-  /// Queues scan `index` (indices must be submitted as 0, 1, 2, ...).
-  void submit(std::int64_t index, Time start, TruthHistory window);
+  /// Queues scan `index` (indices must be submitted as 0, 1, 2, ...). AfterRender is skipped for
+  /// a scan whose window was abandoned.
+  void submit(std::int64_t index, Time start, std::shared_ptr<const TruthWindow> window);
   /// The next scan in index order if it is ready (or, with `wait`, once it is). Rethrows an
   /// exception thrown while rendering or in AfterRender.
   std::optional<RenderedScan> takeNext(bool wait);
@@ -52,7 +58,7 @@ class RenderPool {
   struct Job {
     std::int64_t index;
     Time start;
-    TruthHistory window;
+    std::shared_ptr<const TruthWindow> window;
   };
   struct Worker {
     std::deque<Job> jobs;

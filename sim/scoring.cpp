@@ -45,6 +45,16 @@ double RepeatScore::autonomyRate() const {
   return distance_m > 0.0 ? std::clamp(autonomous_distance_m / distance_m, 0.0, 1.0) : 0.0;
 }
 
+CpuBreakdown& CpuBreakdown::operator+=(const CpuBreakdown& o) {
+  worker_threads_s += o.worker_threads_s;
+  navigator_scans_s += o.navigator_scans_s;
+  navigator_gyro_s += o.navigator_gyro_s;
+  command_s += o.command_s;
+  physics_s += o.physics_s;
+  other_s += o.other_s;
+  return *this;
+}
+
 RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
   RepeatScore all;
   all.completed = !repeats.empty();
@@ -58,6 +68,7 @@ RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
     all.sim_time_s += r.sim_time_s;
     all.wall_time_s += r.wall_time_s;
     all.cpu_time_s += r.cpu_time_s;
+    all.cpu += r.cpu;
     all.resident_mib = std::max(all.resident_mib, r.resident_mib);
     all.completed = all.completed && r.completed;
     all.corridor_breaches += r.corridor_breaches;
@@ -111,6 +122,12 @@ nlohmann::json timingJson(const RepeatScore& r) {
   j["cpu_time_s"] = r.cpu_time_s;
   // The summary gives the peak over the repeats.
   j["resident_mib"] = r.resident_mib;
+  j["cpu_breakdown_s"] = {{"worker_threads", r.cpu.worker_threads_s},
+                          {"navigator_scans", r.cpu.navigator_scans_s},
+                          {"navigator_gyro", r.cpu.navigator_gyro_s},
+                          {"command", r.cpu.command_s},
+                          {"physics", r.cpu.physics_s},
+                          {"other", r.cpu.other_s}};
   return j;
 }
 

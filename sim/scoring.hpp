@@ -43,6 +43,22 @@ struct ErrorStats {
 };
 ErrorStats errorStats(const std::vector<double>& errors);
 
+/// Where a repeat's CPU time went (s). The simulation thread runs the physics, the Navigator and
+/// the bookkeeping; everything else (the radar render pool and the radar model's own workers) is
+/// `worker_threads_s`, the process CPU time minus the simulation thread's.
+struct CpuBreakdown {
+  double worker_threads_s = 0.0;   ///< Radar rendering (ray casting and the radar model).
+  double navigator_scans_s = 0.0;  ///< Navigator::onRadar: extraction, odometry, localization.
+  double navigator_gyro_s = 0.0;   ///< Navigator::onGyro: the 100 Hz gyro odometry.
+  double command_s = 0.0;          ///< The driver's commands: the MPC solve (or the pilot).
+  double physics_s = 0.0;          ///< Vehicle physics steps.
+  double other_s = 0.0;            ///< The rest of the simulation thread (sensors, scheduling, files).
+  double total() const {
+    return worker_threads_s + navigator_scans_s + navigator_gyro_s + command_s + physics_s + other_s;
+  }
+  CpuBreakdown& operator+=(const CpuBreakdown& o);
+};
+
 /// The scores of one repeat (or of all of them pooled).
 struct RepeatScore {
   int index = 0;                 ///< 1-based; 0 for the summary.
@@ -57,6 +73,7 @@ struct RepeatScore {
   /// (MiB): what a soak watches. Like wall time they vary run to run (metrics.json `timing`).
   double cpu_time_s = 0.0;
   double resident_mib = 0.0;
+  CpuBreakdown cpu;
   bool completed = false;        ///< Reached the end of the path.
   std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
   /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving the robot

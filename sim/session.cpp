@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/navigation/navigator.hpp"
 #include "sim/boreas_recorder.hpp"
+#include "sim/cpu_clock.hpp"
 #include "sim/faults.hpp"
 #include "sim/pilot.hpp"
 #include "sim/route_path.hpp"
@@ -37,9 +39,6 @@ constexpr double kStuckTimeS = 60.0;
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
-/// CPU time of the whole process so far (s, all threads).
-double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 /// Resident set size now (MiB) from /proc/self/statm (Linux); 0 where it cannot be read.
 double residentMib() {
@@ -128,7 +127,10 @@ class NavigatorLink : public SensorConsumer {
   NavigatorLink(Navigator& nav, const SE3& T_robot_radar, std::ofstream* points)
       : nav_(nav), T_robot_radar_(T_robot_radar), points_(points) {}
   void onRadar(const RadarScan& scan) override {
-    nav_.onRadar(scan);
+    {
+      ScopedCpu cpu(scans_cpu_s);
+      nav_.onRadar(scan);
+    }
     if (points_ == nullptr) return;
     char line[64];
     for (const Point& p : nav_.lastPoints().points) {
@@ -137,8 +139,14 @@ class NavigatorLink : public SensorConsumer {
       *points_ << line;
     }
   }
-  void onGyro(const GyroSample& g) override { nav_.onGyro(g); }
+  void onGyro(const GyroSample& g) override {
+    ScopedCpu cpu(gyro_cpu_s);
+    nav_.onGyro(g);
+  }
   void onGps(const GpsFix&) override {}
+
+  double scans_cpu_s = 0.0;  ///< Simulation-thread CPU in Navigator::onRadar (s).
+  double gyro_cpu_s = 0.0;   ///< ... in Navigator::onGyro (s).
 
  private:
   Navigator& nav_;
@@ -160,6 +168,7 @@ class RepeatCommander : public CommandSource {
     }
   }
   VelocityCommand command(Time t) override {
+    ScopedCpu cpu(command_cpu_s);
     VelocityCommand cmd;
     cmd.stamp = t;
     if (done_) return cmd;
@@ -177,6 +186,7 @@ class RepeatCommander : public CommandSource {
   const std::string& outcome() const { return outcome_; }
   std::vector<EstimateRow> estimates;
   std::vector<MpcRow> solves;
+  double command_cpu_s = 0.0;  ///< Simulation-thread CPU producing commands (MPC or pilot, s).
 
  private:
   VelocityCommand pilotAll(Time t) {
@@ -488,6 +498,21 @@ RepeatScore scoreRepeat(const fs::path& dir, const PhaseRecorder& rec, const Rep
 
 // ---- phases --------------------------------------------------------------------------------
 
+/// The repeat's CPU split: the simulation thread's measured stages, its remainder, and the other
+/// threads (process minus simulation thread).
+CpuBreakdown cpuBreakdown(double process_s, double sim_thread_s, const NavigatorLink& link,
+                          double command_s, double physics_s) {
+  CpuBreakdown b;
+  b.worker_threads_s = std::max(0.0, process_s - sim_thread_s);
+  b.navigator_scans_s = link.scans_cpu_s;
+  b.navigator_gyro_s = link.gyro_cpu_s;
+  b.command_s = command_s;
+  b.physics_s = physics_s;
+  b.other_s = std::max(0.0, sim_thread_s - b.navigator_scans_s - b.navigator_gyro_s - command_s -
+                                physics_s);
+  return b;
+}
+
 SimulatorConfig phaseSimConfig(const Scenario& sc) {
   SimulatorConfig c = sc.simulation;
   c.truth_period_s = kRecordPeriodS;
@@ -599,6 +624,7 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       ++k;
       const auto phase_start = Clock::now();
       const double phase_cpu_start = processCpuSeconds();
+      const double thread_cpu_start = threadCpuSeconds();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
       // A world fault (moved objects, obstacles, ice) changes the world after the teach.
       std::shared_ptr<SimWorld> repeat_world = world;
@@ -663,6 +689,8 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       score.sim_time_s = r.sim_time.seconds();
       score.wall_time_s = secondsSince(phase_start);
       score.cpu_time_s = processCpuSeconds() - phase_cpu_start;
+      score.cpu = cpuBreakdown(score.cpu_time_s, threadCpuSeconds() - thread_cpu_start, link,
+                               driver.command_cpu_s, r.physics_cpu_s);
       score.resident_mib = residentMib();
       session.repeats.push_back(std::move(score));
     }

@@ -5,6 +5,8 @@
 #include <variant>
 
 #include "autonomy/common/config_error.hpp"
+#include "sim/cpu_clock.hpp"
+#include "sim/truth_window.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -65,6 +67,7 @@ struct Simulator::Impl {
   std::unique_ptr<RenderPool> pool;
   std::priority_queue<Delivery, std::vector<Delivery>, std::greater<>> deliveries;
   std::map<std::int64_t, RadarScan> radar_for_delivery;  // collected scans still to be delivered
+  std::deque<std::shared_ptr<TruthWindow>> open_windows;  // submitted scans still being simulated
   std::deque<VelocityCommand> pending_commands;          // in apply-time order
   std::deque<Time> pending_apply_at;
   std::uint64_t seq = 0;
@@ -114,10 +117,15 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
   Time t = t0;
   Time next_gyro = t0, next_gps = t0, next_truth = t0, next_control = t0;
   Time next_progress = t0 + progress_period;
-  std::int64_t next_scan = 0;
+  std::int64_t next_scan = 0;       // next scan to submit for rendering
+  std::int64_t next_delivery = 0;   // next scan whose last azimuth has not passed yet
+  // With render workers a scan is submitted as soon as its first azimuth's time has passed and is
+  // rendered from a live TruthWindow; rendering inline needs the whole scan simulated first.
+  const bool live_windows = config_.radar_workers > 0;
   Vec3 last_position = truth_.latest().T_world_robot.translation();
 
   auto notifyRadar = [&](RenderedScan&& r) {
+    if (r.abandoned) return;  // the run ended before its last azimuth
     for (SimObserver* o : observers_) o->onRadar(r.scan, r.truth_at_stamp);
     ++result.scans;
     if (deliver) im.radar_for_delivery.emplace(r.index, std::move(r.scan));
@@ -157,9 +165,16 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
 
     // One physics step.
     t += dt;
-    plant.advanceTo(t);
+    {
+      ScopedCpu cpu(result.physics_cpu_s);
+      plant.advanceTo(t);
+    }
     const PlantState s = plant.state();
     truth_.push(TruthSample{t, s.T_world_robot, s.twist_robot});
+    for (const auto& w : im.open_windows) w->append(truth_.latest());
+    while (!im.open_windows.empty() && im.open_windows.front()->complete()) {
+      im.open_windows.pop_front();
+    }
     const Vec3 p = s.T_world_robot.translation();
     result.distance_m += (p - last_position).norm();
     last_position = p;
@@ -192,13 +207,22 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
       }
     }
     if (im.pool) {
+      auto startOf = [&](std::int64_t i) { return t0 + Time{scan_period.ns * i}; };
       for (;;) {
-        const Time start = t0 + Time{scan_period.ns * next_scan};
+        const Time start = startOf(next_scan);
         const Time complete = start + last_azimuth_offset;
-        if (complete > t) break;
-        im.pool->submit(next_scan, start, truth_.window(start, complete));
-        if (deliver) im.deliveries.push(Delivery{complete + lat_radar, im.seq++, next_scan});
+        if ((live_windows ? start : complete) > t) break;
+        auto window = std::make_shared<TruthWindow>(truth_.window(start, t), complete);
+        if (!window->complete()) im.open_windows.push_back(window);
+        im.pool->submit(next_scan, start, std::move(window));
         ++next_scan;
+      }
+      // Delivery is due a latency after the last azimuth, whenever the scan was submitted.
+      for (;;) {
+        const Time complete = startOf(next_delivery) + last_azimuth_offset;
+        if (complete > t) break;
+        if (deliver) im.deliveries.push(Delivery{complete + lat_radar, im.seq++, next_delivery});
+        ++next_delivery;
       }
       collect(false);
     }
@@ -226,7 +250,11 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     }
   }
 
-  collect(true);  // scans already submitted are finished and recorded, not delivered
+  // Scans whose last azimuth was not simulated are dropped; those already complete are finished
+  // and recorded, not delivered.
+  for (const auto& w : im.open_windows) w->abandon();
+  im.open_windows.clear();
+  collect(true);
   result.sim_time = t;
   result.final_state = plant.state();
   if (progress_) progress_(Progress{t, result.distance_m, result.scans});

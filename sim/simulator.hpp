@@ -78,6 +78,8 @@ struct RunResult {
   std::int64_t gps_fixes = 0;
   std::int64_t commands = 0;
   PlantState final_state;
+  /// CPU time of the simulation thread in the vehicle's physics steps (s; timing only).
+  double physics_cpu_s = 0.0;
 };
 
 class Simulator {

@@ -721,6 +721,13 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
           c.encoder_counts_per_rev);
       out.valid[k] = 255;
     }
+  }
+  out.stamp = out.azimuth_stamps[n_az / 2];
+  // The sensor pose of each slot is read in the cast pass, slot by slot in time order, so a
+  // trajectory that is still being simulated (sim::TruthWindow) can feed the first azimuths while
+  // the physics produces the later ones.
+  auto slotPose = [this, &truth, &c, start, r_robot_radar](int slot) {
+    const Time t = start + Time::fromNanos(azimuth_period_.ns * (slot - kBeamSpan));
     const SE3 T_world_robot = truth.poseAt(t);
     poses_[slot].T_world_radar = T_world_robot * c.T_robot_radar;
     if (c.doppler) {
@@ -730,8 +737,7 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     } else {
       poses_[slot].velocity_world.setZero();
     }
-  }
-  out.stamp = out.azimuth_stamps[n_az / 2];
+  };
 
   // Rings of this scan: a Poisson count (Knuth's method, small means), uniform ranges.
   rings_.clear();
@@ -752,7 +758,8 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const double cast_cpu = pool_->run(n_cast, kChunk, [this, scan_index](int worker, int slot) {
+  const double cast_cpu = pool_->run(n_cast, kChunk, [&](int worker, int slot) {
+    slotPose(slot);
     castAzimuth(slot, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
   });
   const auto t1 = std::chrono::steady_clock::now();

@@ -101,6 +101,15 @@ class RunCommand : public Command {
                 result.info.teach_distance_m, result.info.teach_vertices,
                 static_cast<double>(result.info.map_bytes) / 1e6, all.distance_m, all.sim_time_s,
                 all.wall_time_s, all.wall_time_s > 0.0 ? all.sim_time_s / all.wall_time_s : 0.0, wall_s);
+    if (all.sim_time_s > 0.0) {
+      // CPU per simulated second of the repeats, by stage (metrics.json timing.cpu_breakdown_s).
+      const double k = 1e3 / all.sim_time_s;
+      const sim::CpuBreakdown& c = all.cpu;
+      std::printf("repeat CPU per simulated second: %.0f ms (radar workers %.0f, scans %.0f, "
+                  "gyro %.0f, commands %.0f, physics %.0f, other %.0f)\n",
+                  k * c.total(), k * c.worker_threads_s, k * c.navigator_scans_s,
+                  k * c.navigator_gyro_s, k * c.command_s, k * c.physics_s, k * c.other_s);
+    }
     std::printf("run directory: %s\n", result.directory.c_str());
     return 0;
   }
