@@ -56,18 +56,30 @@ function(rtr_add_library name)
   endif()
 endfunction()
 
-# rtr_add_test(NAME SOURCES ... DEPS ... LABELS ...): one GoogleTest executable per module; every
-# test case becomes a ctest test carrying LABELS (default: unit).
+# rtr_add_test(NAME [RUNS_RTR] SOURCES ... DEPS ... LABELS ...): one GoogleTest executable per
+# module; every test case becomes a ctest test carrying LABELS (default: unit, or cli with
+# RUNS_RTR). RUNS_RTR: the tests start the rtr binary (RTR_BINARY is its path). The others are the
+# in-process tests, built together by the target rtr_inprocess_tests (the sanitizer job's build).
 function(rtr_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_RTR" "" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_LABELS)
-    set(ARG_LABELS unit)
+    if(ARG_RUNS_RTR)
+      set(ARG_LABELS cli)
+    else()
+      set(ARG_LABELS unit)
+    endif()
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE rtr_build_options ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     RTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RTR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  if(ARG_RUNS_RTR)
+    target_compile_definitions(${name} PRIVATE RTR_BINARY="$<TARGET_FILE:rtr>")
+    add_dependencies(${name} rtr)
+  else()
+    set_property(GLOBAL APPEND PROPERTY RTR_INPROCESS_TESTS ${name})
+  endif()
   include(GoogleTest)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

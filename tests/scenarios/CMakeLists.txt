@@ -7,10 +7,10 @@ rtr_add_test(route_teach_scenario_test SOURCES route_teach_scenario_test.cpp DEP
 rtr_add_test(route_teach_long_test SOURCES route_teach_long_test.cpp DEPS rtr_sim LABELS long)
 add_test(NAME cli.dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh $<TARGET_FILE:rtr>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.dataset PROPERTIES LABELS unit)
+set_tests_properties(cli.dataset PROPERTIES LABELS cli)
 add_test(NAME cli.dataset_killed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_kill_test.sh $<TARGET_FILE:rtr>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.dataset_killed PROPERTIES LABELS scenario)
+set_tests_properties(cli.dataset_killed PROPERTIES LABELS cli)
 foreach(route parking_loop mars_dome_loop grassy_loop woody_loop)
   add_test(NAME dataset.${route}
     COMMAND bash -c "out=$(mktemp -d) && $<TARGET_FILE:rtr> dataset scenarios/${route}.yaml -o $out/seq --json --quiet; code=$?; rm -rf $out; exit $code"

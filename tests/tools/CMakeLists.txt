@@ -9,5 +9,5 @@ foreach(script ${cli_scripts})
   endif()
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:rtr> ${PROJECT_SOURCE_DIR}/../shared
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES LABELS unit)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
 endforeach()

@@ -10,4 +10,4 @@ rtr_add_test(vehicle_scenario_test
 # The vehicle subcommands of the rtr command line.
 add_test(NAME vehicle.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_cli_test.sh $<TARGET_FILE:rtr>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(vehicle.cli PROPERTIES LABELS unit)
+set_tests_properties(vehicle.cli PROPERTIES LABELS cli)
