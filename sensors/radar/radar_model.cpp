@@ -52,6 +52,18 @@ std::uint64_t hashKey(std::uint64_t key, std::uint64_t a, std::uint64_t b, std::
 }
 double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
+// A row of zeros standing in for the speckle table when speckle is off (the most bins allowed).
+const float* noSpeckleRow() {
+  static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
+  return kNoSpeckle.data();
+}
+
+// Hints the cache lines of [p, p + bytes) into the cache (no effect on results).
+void prefetchRange(const void* p, std::size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (std::size_t i = 0; i < bytes; i += 64) __builtin_prefetch(c + i);
+}
+
 enum Purpose : std::uint64_t { kJitter = 1, kRowJitter, kSpeckle, kStreak, kRings, kRingOn };
 
 // log2 of a positive float without a table (so the receiver loop vectorises): exponent plus the
@@ -220,8 +232,9 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   }
   const int m = config_.columns_per_azimuth;
   const int cast = config_.num_azimuths + 2 * kBeamSpan;
-  columns_.resize(static_cast<std::size_t>(cast) * m);
-  column_offsets_.assign(columns_.size(), 0.0f);
+  deposits_.resize(cast);
+  fan_end_.assign(static_cast<std::size_t>(cast) * m, 0);
+  column_offsets_.assign(fan_end_.size(), 0.0f);
   strong_.resize(cast);
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
@@ -354,6 +367,25 @@ void RadarModel::buildTables() {
   }
 }
 
+void RadarModel::setDeposit(Deposit& d, double x0, double len, double power) const {
+  // Clamped into the padded profile; the weights split each end linearly between two bins.
+  const double hi = bins_ + 2.0 * kPad - 2.0;
+  const double a = std::clamp(x0 + kPad, 0.0, hi), b = std::clamp(x0 + len + kPad, 0.0, hi);
+  const int i0 = static_cast<int>(a), i1 = static_cast<int>(b);
+  d.i0 = i0;
+  d.i1 = i1;
+  d.w0 = static_cast<float>(1.0 - (a - i0));
+  d.w1 = static_cast<float>(1.0 - (b - i1));
+  d.power_per_bin = static_cast<float>(std::min(power, kMaxDepositPower) * kPowerScale / len);
+  d.power = static_cast<float>(power);
+}
+
+RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power) const {
+  Deposit d;
+  setDeposit(d, x0, len, power);
+  return d;
+}
+
 void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch) {
   // Slot s holds azimuth k = s - kBeamSpan: the ends of the scan also cast the first azimuths of
   // the next rotation and the last of the previous one, at their own times, so the beam sums of
@@ -380,7 +412,9 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       c.sampling_jitter ? unit(hashKey(seed_, sk, static_cast<std::uint64_t>(slot), kRowJitter))
                         : 0.5;
   const double boresight = k * azimuth_step_rad_;
-  std::vector<Deposit>& strong = strong_[slot];
+  std::vector<std::vector<Deposit>>& columns = scratch.columns;
+  columns.resize(static_cast<std::size_t>(m));
+  std::vector<Deposit>& strong = scratch.strong;
   strong.clear();
   std::uint64_t rays = 0, surfaces = 0;
   const float strong_threshold = c.azimuth_sidelobes ? strong_threshold_ : INFINITY;
@@ -393,7 +427,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   scratch.rays.clear();
   scratch.context.clear();
   for (int j = 0; j < m; ++j) {
-    columns_[static_cast<std::size_t>(slot) * m + j].clear();
+    columns[j].clear();
     const double offset = ((j + col_jitter) / m - 0.5) * azimuth_step_rad_;
     column_offsets_[static_cast<std::size_t>(slot) * m + j] = static_cast<float>(offset);
     const double psi = boresight + offset;
@@ -449,7 +483,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       // The radar equation for this surface.
       const Row& row = *ctx.row;
       const CastScratch::Fan& fan = fans[ctx.column];
-      std::vector<Deposit>& out = columns_[static_cast<std::size_t>(slot) * m + ctx.column];
+      std::vector<Deposit>& out = columns[ctx.column];
       const double r = hit.distance_m;
       const Vec3 n_w = hit.normal.cast<double>();
       const double cos_i = std::clamp(std::abs(n_w.dot(ray.direction)), 0.0, 1.0);
@@ -478,12 +512,12 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       const double v_radial = c.doppler ? ray.direction.dot(vel) : 0.0;
       const double r_app = r + c.doppler_beta_s * v_radial;
       const double bin = (r_app - c.range_offset_m) * inv_res - 0.5 * len;
-      out.push_back(makeDeposit(bin, len, power));
+      // Written in place: a returned Deposit copied into the vector is read back as 16-byte
+      // words right after its 4-byte stores (a store-forwarding stall on every surface).
+      setDeposit(out.emplace_back(), bin, len, power);
       ++surfaces;
       const float source = static_cast<float>(power * col_width);
-      if (source > strong_threshold) {
-        strong.push_back(makeDeposit(bin, len, source));
-      }
+      if (source > strong_threshold) setDeposit(strong.emplace_back(), bin, len, source);
       if (c.ground_multipath && !mat.vegetation) addMultipath(ray, r, power, len, v_radial, out);
     }
     std::swap(scratch.rays, scratch.next_rays);
@@ -498,6 +532,13 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
                         return a.i1 < b.i1;
                       });
     strong.resize(kMaxSidelobeSources);
+  }
+  strong_[slot].assign(strong.begin(), strong.end());
+  std::vector<Deposit>& all = deposits_[slot];
+  all.clear();
+  for (int j = 0; j < m; ++j) {
+    all.insert(all.end(), columns[j].begin(), columns[j].end());
+    fan_end_[static_cast<std::size_t>(slot) * m + j] = static_cast<std::uint32_t>(all.size());
   }
   ray_counts_[slot] = rays;
   surface_counts_[slot] = surfaces;
@@ -519,21 +560,6 @@ void RadarModel::addMultipath(const Ray& ray, double r, double power, double len
   out.push_back(
       makeDeposit((0.5 * (r + rb) + shift) * inv_res - 0.5 * len, len, 2.0 * gamma * power));
   out.push_back(makeDeposit((rb + shift) * inv_res - 0.5 * len, len, gamma * gamma * power));
-}
-
-RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power) const {
-  // Clamped into the padded profile; the weights split each end linearly between two bins.
-  const double hi = bins_ + 2.0 * kPad - 2.0;
-  const double a = std::clamp(x0 + kPad, 0.0, hi), b = std::clamp(x0 + len + kPad, 0.0, hi);
-  const int i0 = static_cast<int>(a), i1 = static_cast<int>(b);
-  Deposit d;
-  d.i0 = i0;
-  d.i1 = i1;
-  d.w0 = static_cast<float>(1.0 - (a - i0));
-  d.w1 = static_cast<float>(1.0 - (b - i1));
-  d.power_per_bin = static_cast<float>(std::min(power, kMaxDepositPower) * kPowerScale / len);
-  d.power = static_cast<float>(power);
-  return d;
 }
 
 void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch,
@@ -578,13 +604,34 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
     D[d.i1] -= static_cast<std::uint64_t>(b);
     D[d.i1 + 1] -= static_cast<std::uint64_t>(h - b);
   };
+  // This azimuth's speckle row, and the deposits the next azimuth adds to its window, are
+  // fetched while the profile is built: both were last touched long ago (the ray casting in
+  // between evicts them), and without the hint every cache line of them is a miss in the loops
+  // below.
+  const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
+  const float* spk = noSpeckleRow();
+  if (speckle_counts_ != nullptr) {
+    const std::uint64_t off =
+        hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
+    spk = speckle_counts_ + off;
+    prefetchRange(spk, sizeof(float) * static_cast<std::size_t>(bins_));
+  }
+  if (k + 1 < n_az) {
+    const std::vector<Deposit>& next = deposits_[static_cast<std::size_t>(k + 1 + 2 * kBeamSpan)];
+    prefetchRange(next.data(), sizeof(Deposit) * next.size());
+  }
   // Main lobe: fans of azimuths k-2..k+2 weighted by the two-way horizontal pattern.
   for (int dk = -kBeamSpan; dk <= kBeamSpan; ++dk) {
+    const std::size_t s = static_cast<std::size_t>(k + dk + kBeamSpan);
+    const Deposit* deposits = deposits_[s].data();
+    std::uint32_t begin = 0;
     for (int j = 0; j < m; ++j) {
-      const std::size_t col = static_cast<std::size_t>(k + dk + kBeamSpan) * m + j;
+      const std::size_t col = s * m + j;
       const double off = dk * azimuth_step_rad_ + column_offsets_[col];
       const double g = h_lut_[static_cast<std::size_t>(std::lround(off / h_lut_step_)) + 3 * 256];
-      for (const Deposit& d : columns_[col]) splat(d, g);
+      const std::uint32_t end = fan_end_[col];
+      for (std::uint32_t i = begin; i < end; ++i) splat(deposits[i], g);
+      begin = end;
     }
   }
   // Sidelobe sources wrap around the rotation (the scan's own azimuths stand in for the
@@ -595,7 +642,6 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
       for (const Deposit& d : strong_[ks + kBeamSpan]) splat(d, g);
     }
   }
-  const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
   for (std::size_t r = 0; r < rings_.size(); ++r) {
     if (unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k), kRingOn + 16 * r)) <
         c.ring_azimuth_fraction) {
@@ -612,13 +658,6 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   // Receiver: background, streak, speckle, log compression, saturation.
   const bool streak = c.streaks && unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k),
                                                 kStreak)) < c.streak_probability;
-  static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
-  const float* spk = kNoSpeckle.data();
-  if (speckle_counts_ != nullptr) {
-    const std::uint64_t off =
-        hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
-    spk = speckle_counts_ + off;
-  }
   // Per block of kBlockBins bins, the compressed level before speckle (counts + 0.5, in
   // `level`). A block no deposit reaches holds the background alone, whose level is tabulated.
   // Elsewhere: the point-spread second difference, plus the background (leakage + floor, raised on

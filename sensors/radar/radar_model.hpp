@@ -196,6 +196,7 @@ class RadarModel {
     float power;          // linear, vertical pattern applied, horizontal not yet
   };
   Deposit makeDeposit(double x0, double len, double power) const;
+  void setDeposit(Deposit& d, double x0, double len, double power) const;
   struct Row {
     double sin_e, cos_e;   // elevation of the ray in the radar frame
     double gain_x_extent;  // two-way G_v * elevation extent of the row (rad)
@@ -235,6 +236,10 @@ class RadarModel {
     std::vector<Ray> rays, next_rays;
     std::vector<Context> context, next_context;
     std::vector<RayHit> hits;
+    // The slot's deposits per fan and its sidelobe sources, built here (memory the worker keeps
+    // touching, so it stays cached while Embree walks the scene) and copied out at the end.
+    std::vector<std::vector<Deposit>> columns;
+    std::vector<Deposit> strong;
   };
   void castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch);
   void addMultipath(const Ray& ray, double r, double power, double len, double v_radial,
@@ -283,8 +288,9 @@ class RadarModel {
   double cull_level_ = 0.0;        // deposits whose peak density stays below this are dropped
   std::vector<AzimuthPose> poses_;
   // Per cast slot s = k + kBeamSpan, k in [-kBeamSpan, N + kBeamSpan):
-  std::vector<std::vector<Deposit>> columns_;  // [s * m + j]
-  std::vector<std::vector<Deposit>> strong_;   // [s]: sidelobe sources
+  std::vector<std::vector<Deposit>> deposits_;  // [s]: fan 0's deposits, then fan 1's, ...
+  std::vector<std::uint32_t> fan_end_;          // [s * m + j]: end of fan j's in deposits_[s]
+  std::vector<std::vector<Deposit>> strong_;    // [s]: sidelobe sources
   std::vector<std::uint64_t> ray_counts_, surface_counts_;
   struct Ring {
     Deposit deposit;
