@@ -206,13 +206,20 @@ RayHit EmbreeScene::intersect(const Ray& ray) const {
 }
 
 void EmbreeScene::intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const {
+  // In groups: first the Embree calls, then the conversions of the group's hits. The
+  // normalisation (a square root and a division) then overlaps across hits instead of waiting
+  // behind each traversal; the arithmetic, and so every RayHit, is the same as one by one.
+  constexpr std::size_t kGroup = 32;
+  RTCRayHit rh[kGroup];
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  for (std::size_t k = 0; k < n; ++k) {
-    RTCRayHit rh;
-    fillRay(rays[k], rh);
-    rtcIntersect1(impl_->scene, &ctx, &rh);
-    fillHit(rh, impl_->geometry_material, hits[k]);
+  for (std::size_t k0 = 0; k0 < n; k0 += kGroup) {
+    const std::size_t g = std::min(kGroup, n - k0);
+    for (std::size_t i = 0; i < g; ++i) {
+      fillRay(rays[k0 + i], rh[i]);
+      rtcIntersect1(impl_->scene, &ctx, &rh[i]);
+    }
+    for (std::size_t i = 0; i < g; ++i) fillHit(rh[i], impl_->geometry_material, hits[k0 + i]);
   }
 }
 
