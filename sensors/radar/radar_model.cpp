@@ -342,6 +342,7 @@ void RadarModel::buildTables() {
   // Receiver constants, and the compressed level (+ 0.5 for rounding) of bins holding the
   // background alone, without and with a streak: exactly what renderAzimuth computes for them.
   const int w = c.range_psf ? c.psf_width_bins : 1;
+  psf_half_ = w / 2;
   inv_scale_ = static_cast<float>(1.0 / (kPowerScale * w * w));
   to_counts_ = static_cast<float>(10.0 * std::log10(2.0) / c.db_per_count);
   streak_gain_ = static_cast<float>(dbToLinear(c.streak_level_db));
@@ -377,7 +378,12 @@ void RadarModel::setDeposit(Deposit& d, double x0, double len, double power) con
   d.w0 = static_cast<float>(1.0 - (a - i0));
   d.w1 = static_cast<float>(1.0 - (b - i1));
   d.power_per_bin = static_cast<float>(std::min(power, kMaxDepositPower) * kPowerScale / len);
-  d.power = static_cast<float>(power);
+  // Output bins reached: the density covers profile indices [i0, i1], the point spread 2h more
+  // on each side; profile index kPad + b is bin b.
+  const int b0 = std::max(0, i0 - 2 * psf_half_ - kPad);
+  const int b1 = std::min(bins_ - 1, i1 + 2 * psf_half_ - kPad);
+  d.q0 = static_cast<std::uint16_t>(b0 <= b1 ? b0 / kBlockBins : 1);
+  d.q1 = static_cast<std::uint16_t>(b0 <= b1 ? b1 / kBlockBins : 0);
 }
 
 RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power) const {
@@ -414,7 +420,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   const double boresight = k * azimuth_step_rad_;
   std::vector<std::vector<Deposit>>& columns = scratch.columns;
   columns.resize(static_cast<std::size_t>(m));
-  std::vector<Deposit>& strong = scratch.strong;
+  std::vector<Source>& strong = scratch.strong;
   strong.clear();
   std::uint64_t rays = 0, surfaces = 0;
   const float strong_threshold = c.azimuth_sidelobes ? strong_threshold_ : INFINITY;
@@ -517,7 +523,11 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       setDeposit(out.emplace_back(), bin, len, power);
       ++surfaces;
       const float source = static_cast<float>(power * col_width);
-      if (source > strong_threshold) setDeposit(strong.emplace_back(), bin, len, source);
+      if (source > strong_threshold) {
+        Source& src = strong.emplace_back();
+        src.power = source;
+        setDeposit(src.deposit, bin, len, source);
+      }
       if (c.ground_multipath && !mat.vegetation) addMultipath(ray, r, power, len, v_radial, out);
     }
     std::swap(scratch.rays, scratch.next_rays);
@@ -526,14 +536,15 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   // Keep the strongest kMaxSidelobeSources (ties broken by range: deterministic).
   if (strong.size() > kMaxSidelobeSources) {
     std::partial_sort(strong.begin(), strong.begin() + kMaxSidelobeSources, strong.end(),
-                      [](const Deposit& a, const Deposit& b) {
+                      [](const Source& a, const Source& b) {
                         if (a.power != b.power) return a.power > b.power;
-                        if (a.i0 != b.i0) return a.i0 < b.i0;
-                        return a.i1 < b.i1;
+                        if (a.deposit.i0 != b.deposit.i0) return a.deposit.i0 < b.deposit.i0;
+                        return a.deposit.i1 < b.deposit.i1;
                       });
     strong.resize(kMaxSidelobeSources);
   }
-  strong_[slot].assign(strong.begin(), strong.end());
+  strong_[slot].clear();
+  for (const Source& src : strong) strong_[slot].push_back(src.deposit);
   std::vector<Deposit>& all = deposits_[slot];
   all.clear();
   for (int j = 0; j < m; ++j) {
@@ -583,18 +594,13 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   scratch.covered.assign(static_cast<std::size_t>(n_blocks), 0);
   std::uint64_t* D = scratch.profile.data();
   std::uint8_t* covered = scratch.covered.data();
-  // Output bins a deposit can reach: its density covers profile indices [i0, i1], the point
-  // spread 2h more on each side; profile index pad + b is bin b.
-  const int lo_shift = -2 * h - pad, hi_shift = 2 * h - pad, last_bin = bins_ - 1;
   // Signed conversions (every value is below 2^63): SSE2 has no unsigned double -> int64.
-  auto splat = [D, covered, lo_shift, hi_shift, last_bin](const Deposit& d, double gain) {
-    const int b0 = std::max(0, d.i0 + lo_shift), b1 = std::min(last_bin, d.i1 + hi_shift);
-    if (b0 <= b1) {
+  auto splat = [D, covered](const Deposit& d, double gain) {
+    if (d.q0 <= d.q1) {
       // Both end blocks, and the middle ones of long footprints (rare; no memset call).
-      const int q0 = b0 / kBlockBins, q1 = b1 / kBlockBins;
-      covered[q0] = 1;
-      covered[q1] = 1;
-      for (int q = q0 + 1; q < q1; ++q) reinterpret_cast<volatile std::uint8_t*>(covered)[q] = 1;
+      covered[d.q0] = 1;
+      covered[d.q1] = 1;
+      for (int q = d.q0 + 1; q < d.q1; ++q) reinterpret_cast<volatile std::uint8_t*>(covered)[q] = 1;
     }
     const std::int64_t h = static_cast<std::int64_t>(d.power_per_bin * gain + 0.5);
     const std::int64_t a = static_cast<std::int64_t>(static_cast<double>(h) * d.w0 + 0.5);

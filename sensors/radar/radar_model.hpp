@@ -189,14 +189,20 @@ class RadarModel {
   // A footprint box [x0, x0 + len) of the range profile, prepared for splatting: the derivative
   // gets +h at bins i0 (weight w0) and i0 + 1, -h at i1 (weight w1) and i1 + 1, where
   // h = power * (horizontal weight) * kPowerScale / len, indices in the padded profile.
+  // Receiver blocks q0..q1 hold every output bin it reaches (its box plus the point spread);
+  // q0 > q1 when it reaches none. Computed once here, not in each of the azimuths it is added to.
   struct Deposit {
     std::int32_t i0, i1;
     float w0, w1;
     float power_per_bin;  // kPowerScale * power / len
-    float power;          // linear, vertical pattern applied, horizontal not yet
+    std::uint16_t q0, q1;
   };
   Deposit makeDeposit(double x0, double len, double power) const;
   void setDeposit(Deposit& d, double x0, double len, double power) const;
+  struct Source {  // a candidate sidelobe source
+    float power;   // linear, vertical pattern and column width applied
+    Deposit deposit;
+  };
   struct Row {
     double sin_e, cos_e;   // elevation of the ray in the radar frame
     double gain_x_extent;  // two-way G_v * elevation extent of the row (rad)
@@ -239,7 +245,7 @@ class RadarModel {
     // The slot's deposits per fan and its sidelobe sources, built here (memory the worker keeps
     // touching, so it stays cached while Embree walks the scene) and copied out at the end.
     std::vector<std::vector<Deposit>> columns;
-    std::vector<Deposit> strong;
+    std::vector<Source> strong;
   };
   void castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch);
   void addMultipath(const Ray& ray, double r, double power, double len, double v_radial,
@@ -274,6 +280,7 @@ class RadarModel {
   std::vector<float> column_offsets_;               // [s * m + j]: fan azimuth - boresight (rad)
   std::vector<float> sidelobe_weight_;              // [|dk|]: two-way sidelobe gain * slot width
   int sidelobe_span_ = 0;
+  int psf_half_ = 0;  // half-width h of the point spread's boxes (0 without it)
   std::vector<float> floor_, leak_;          // per bin, linear
   float inv_scale_ = 0.0f;                   // profile units -> linear power (psf normalisation)
   float to_counts_ = 0.0f;                   // log2(power) -> counts
