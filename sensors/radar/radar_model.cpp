@@ -238,7 +238,6 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   strong_.resize(cast);
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
-  poses_.resize(cast);
   pool_ = std::make_unique<WorkerPool>(config_.threads);
   cast_scratch_.resize(static_cast<std::size_t>(pool_->size()));
   render_scratch_.resize(static_cast<std::size_t>(pool_->size()));
@@ -392,7 +391,21 @@ RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power)
   return d;
 }
 
-void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch) {
+RadarModel::AzimuthPose RadarModel::azimuthPose(const Trajectory& truth, Time t) const {
+  const SE3 T_world_robot = truth.poseAt(t);
+  AzimuthPose pose;
+  pose.T_world_radar = T_world_robot * config_.T_robot_radar;
+  pose.velocity_world.setZero();
+  if (config_.doppler) {
+    const Vec6 tw = truth.twistAt(t);
+    const Vec3 v_robot = tw.head<3>() + tw.tail<3>().cross(config_.T_robot_radar.translation());
+    pose.velocity_world = T_world_robot.rotation() * v_robot;
+  }
+  return pose;
+}
+
+void RadarModel::castAzimuth(int slot, const AzimuthPose& pose, std::int64_t scan_index,
+                             CastScratch& scratch) {
   // Slot s holds azimuth k = s - kBeamSpan: the ends of the scan also cast the first azimuths of
   // the next rotation and the last of the previous one, at their own times, so the beam sums of
   // azimuths 0 and N-1 see what a continuously spinning antenna sees.
@@ -404,9 +417,9 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   const int m = c.columns_per_azimuth;
   const int k = slot - kBeamSpan;
   const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
-  const Mat3& C = poses_[slot].T_world_radar.rotation().matrix();
-  const Vec3& origin = poses_[slot].T_world_radar.translation();
-  const Vec3& vel = poses_[slot].velocity_world;
+  const Mat3& C = pose.T_world_radar.rotation().matrix();
+  const Vec3& origin = pose.T_world_radar.translation();
+  const Vec3& vel = pose.velocity_world;
   const double K = dbToLinear(c.radar_constant_db);
   const double col_width = azimuth_step_rad_ / m;
   const double inv_res = 1.0 / c.range_resolution_m;
@@ -754,7 +767,6 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   out.range_resolution_m = c.range_resolution_m;
   out.range_offset_m = c.range_offset_m;
   out.encoder_counts_per_rev = c.encoder_counts_per_rev;
-  const Vec3 r_robot_radar = c.T_robot_radar.translation();
   const int n_cast = n_az + 2 * kBeamSpan;
   for (int slot = 0; slot < n_cast; ++slot) {
     const int k = slot - kBeamSpan;
@@ -765,15 +777,6 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
           std::llround(static_cast<double>(k) * c.encoder_counts_per_rev / n_az) %
           c.encoder_counts_per_rev);
       out.valid[k] = 255;
-    }
-    const SE3 T_world_robot = truth.poseAt(t);
-    poses_[slot].T_world_radar = T_world_robot * c.T_robot_radar;
-    if (c.doppler) {
-      const Vec6 tw = truth.twistAt(t);
-      const Vec3 v_robot = tw.head<3>() + tw.tail<3>().cross(r_robot_radar);
-      poses_[slot].velocity_world = T_world_robot.rotation() * v_robot;
-    } else {
-      poses_[slot].velocity_world.setZero();
     }
   }
   out.stamp = out.azimuth_stamps[n_az / 2];
@@ -797,8 +800,10 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const double cast_cpu = pool_->run(n_cast, kChunk, [this, scan_index](int worker, int slot) {
-    castAzimuth(slot, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
+  const double cast_cpu = pool_->run(n_cast, kChunk, [&](int worker, int slot) {
+    const AzimuthPose pose = azimuthPose(truth, start + Time::fromNanos(azimuth_period_.ns *
+                                                                        (slot - kBeamSpan)));
+    castAzimuth(slot, pose, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
   });
   const auto t1 = std::chrono::steady_clock::now();
   const double render_cpu = pool_->run(n_az, kChunk, [this, scan_index, &out](int worker, int k) {

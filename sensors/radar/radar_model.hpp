@@ -247,7 +247,10 @@ class RadarModel {
     std::vector<std::vector<Deposit>> columns;
     std::vector<Source> strong;
   };
-  void castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch);
+  // The sensor pose and velocity at time t (computed by the worker casting the azimuth).
+  AzimuthPose azimuthPose(const Trajectory& truth, Time t) const;
+  void castAzimuth(int slot, const AzimuthPose& pose, std::int64_t scan_index,
+                   CastScratch& scratch);
   void addMultipath(const Ray& ray, double r, double power, double len, double v_radial,
                     std::vector<Deposit>& out) const;
   struct RenderScratch {
@@ -293,7 +296,6 @@ class RadarModel {
   float strong_threshold_ = 0.0f;  // deposits whose sidelobes may show
   double peak_weight_ = 0.0;       // max horizontal weight * psf peak
   double cull_level_ = 0.0;        // deposits whose peak density stays below this are dropped
-  std::vector<AzimuthPose> poses_;
   // Per cast slot s = k + kBeamSpan, k in [-kBeamSpan, N + kBeamSpan):
   std::vector<std::vector<Deposit>> deposits_;  // [s]: fan 0's deposits, then fan 1's, ...
   std::vector<std::uint32_t> fan_end_;          // [s * m + j]: end of fan j's in deposits_[s]
