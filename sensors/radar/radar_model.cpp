@@ -799,6 +799,9 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     }
   }
 
+  // The sensor pose of each slot is read in the cast pass, slot by slot in time order, so a
+  // trajectory that is still being simulated (sim::TruthWindow) can feed the first azimuths while
+  // the physics produces the later ones (and the poses are computed in parallel).
   const auto t0 = std::chrono::steady_clock::now();
   const double cast_cpu = pool_->run(n_cast, kChunk, [&](int worker, int slot) {
     const AzimuthPose pose = azimuthPose(truth, start + Time::fromNanos(azimuth_period_.ns *
