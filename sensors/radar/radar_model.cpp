@@ -52,6 +52,18 @@ std::uint64_t hashKey(std::uint64_t key, std::uint64_t a, std::uint64_t b, std::
 }
 double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
+// A row of zeros standing in for the speckle table when speckle is off (the most bins allowed).
+const float* noSpeckleRow() {
+  static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
+  return kNoSpeckle.data();
+}
+
+// Hints the cache lines of [p, p + bytes) into the cache (no effect on results).
+void prefetchRange(const void* p, std::size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (std::size_t i = 0; i < bytes; i += 64) __builtin_prefetch(c + i);
+}
+
 enum Purpose : std::uint64_t { kJitter = 1, kRowJitter, kSpeckle, kStreak, kRings, kRingOn };
 
 // log2 of a positive float without a table (so the receiver loop vectorises): exponent plus the
@@ -220,12 +232,12 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   }
   const int m = config_.columns_per_azimuth;
   const int cast = config_.num_azimuths + 2 * kBeamSpan;
-  columns_.resize(static_cast<std::size_t>(cast) * m);
-  column_offsets_.assign(columns_.size(), 0.0f);
+  deposits_.resize(cast);
+  fan_end_.assign(static_cast<std::size_t>(cast) * m, 0);
+  column_offsets_.assign(fan_end_.size(), 0.0f);
   strong_.resize(cast);
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
-  poses_.resize(cast);
   pool_ = std::make_unique<WorkerPool>(config_.threads);
   cast_scratch_.resize(static_cast<std::size_t>(pool_->size()));
   render_scratch_.resize(static_cast<std::size_t>(pool_->size()));
@@ -329,6 +341,7 @@ void RadarModel::buildTables() {
   // Receiver constants, and the compressed level (+ 0.5 for rounding) of bins holding the
   // background alone, without and with a streak: exactly what renderAzimuth computes for them.
   const int w = c.range_psf ? c.psf_width_bins : 1;
+  psf_half_ = w / 2;
   inv_scale_ = static_cast<float>(1.0 / (kPowerScale * w * w));
   to_counts_ = static_cast<float>(10.0 * std::log10(2.0) / c.db_per_count);
   streak_gain_ = static_cast<float>(dbToLinear(c.streak_level_db));
@@ -354,7 +367,45 @@ void RadarModel::buildTables() {
   }
 }
 
-void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scratch) {
+void RadarModel::setDeposit(Deposit& d, double x0, double len, double power) const {
+  // Clamped into the padded profile; the weights split each end linearly between two bins.
+  const double hi = bins_ + 2.0 * kPad - 2.0;
+  const double a = std::clamp(x0 + kPad, 0.0, hi), b = std::clamp(x0 + len + kPad, 0.0, hi);
+  const int i0 = static_cast<int>(a), i1 = static_cast<int>(b);
+  d.i0 = i0;
+  d.i1 = i1;
+  d.w0 = static_cast<float>(1.0 - (a - i0));
+  d.w1 = static_cast<float>(1.0 - (b - i1));
+  d.power_per_bin = static_cast<float>(std::min(power, kMaxDepositPower) * kPowerScale / len);
+  // Output bins reached: the density covers profile indices [i0, i1], the point spread 2h more
+  // on each side; profile index kPad + b is bin b.
+  const int b0 = std::max(0, i0 - 2 * psf_half_ - kPad);
+  const int b1 = std::min(bins_ - 1, i1 + 2 * psf_half_ - kPad);
+  d.q0 = static_cast<std::uint16_t>(b0 <= b1 ? b0 / kBlockBins : 1);
+  d.q1 = static_cast<std::uint16_t>(b0 <= b1 ? b1 / kBlockBins : 0);
+}
+
+RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power) const {
+  Deposit d;
+  setDeposit(d, x0, len, power);
+  return d;
+}
+
+RadarModel::AzimuthPose RadarModel::azimuthPose(const Trajectory& truth, Time t) const {
+  const SE3 T_world_robot = truth.poseAt(t);
+  AzimuthPose pose;
+  pose.T_world_radar = T_world_robot * config_.T_robot_radar;
+  pose.velocity_world.setZero();
+  if (config_.doppler) {
+    const Vec6 tw = truth.twistAt(t);
+    const Vec3 v_robot = tw.head<3>() + tw.tail<3>().cross(config_.T_robot_radar.translation());
+    pose.velocity_world = T_world_robot.rotation() * v_robot;
+  }
+  return pose;
+}
+
+void RadarModel::castAzimuth(int slot, const AzimuthPose& pose, std::int64_t scan_index,
+                             CastScratch& scratch) {
   // Slot s holds azimuth k = s - kBeamSpan: the ends of the scan also cast the first azimuths of
   // the next rotation and the last of the previous one, at their own times, so the beam sums of
   // azimuths 0 and N-1 see what a continuously spinning antenna sees.
@@ -366,9 +417,9 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   const int m = c.columns_per_azimuth;
   const int k = slot - kBeamSpan;
   const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
-  const Mat3& C = poses_[slot].T_world_radar.rotation().matrix();
-  const Vec3& origin = poses_[slot].T_world_radar.translation();
-  const Vec3& vel = poses_[slot].velocity_world;
+  const Mat3& C = pose.T_world_radar.rotation().matrix();
+  const Vec3& origin = pose.T_world_radar.translation();
+  const Vec3& vel = pose.velocity_world;
   const double K = dbToLinear(c.radar_constant_db);
   const double col_width = azimuth_step_rad_ / m;
   const double inv_res = 1.0 / c.range_resolution_m;
@@ -380,7 +431,9 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       c.sampling_jitter ? unit(hashKey(seed_, sk, static_cast<std::uint64_t>(slot), kRowJitter))
                         : 0.5;
   const double boresight = k * azimuth_step_rad_;
-  std::vector<Deposit>& strong = strong_[slot];
+  std::vector<std::vector<Deposit>>& columns = scratch.columns;
+  columns.resize(static_cast<std::size_t>(m));
+  std::vector<Source>& strong = scratch.strong;
   strong.clear();
   std::uint64_t rays = 0, surfaces = 0;
   const float strong_threshold = c.azimuth_sidelobes ? strong_threshold_ : INFINITY;
@@ -393,7 +446,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   scratch.rays.clear();
   scratch.context.clear();
   for (int j = 0; j < m; ++j) {
-    columns_[static_cast<std::size_t>(slot) * m + j].clear();
+    columns[j].clear();
     const double offset = ((j + col_jitter) / m - 0.5) * azimuth_step_rad_;
     column_offsets_[static_cast<std::size_t>(slot) * m + j] = static_cast<float>(offset);
     const double psi = boresight + offset;
@@ -449,7 +502,7 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       // The radar equation for this surface.
       const Row& row = *ctx.row;
       const CastScratch::Fan& fan = fans[ctx.column];
-      std::vector<Deposit>& out = columns_[static_cast<std::size_t>(slot) * m + ctx.column];
+      std::vector<Deposit>& out = columns[ctx.column];
       const double r = hit.distance_m;
       const Vec3 n_w = hit.normal.cast<double>();
       const double cos_i = std::clamp(std::abs(n_w.dot(ray.direction)), 0.0, 1.0);
@@ -478,11 +531,15 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
       const double v_radial = c.doppler ? ray.direction.dot(vel) : 0.0;
       const double r_app = r + c.doppler_beta_s * v_radial;
       const double bin = (r_app - c.range_offset_m) * inv_res - 0.5 * len;
-      out.push_back(makeDeposit(bin, len, power));
+      // Written in place: a returned Deposit copied into the vector is read back as 16-byte
+      // words right after its 4-byte stores (a store-forwarding stall on every surface).
+      setDeposit(out.emplace_back(), bin, len, power);
       ++surfaces;
       const float source = static_cast<float>(power * col_width);
       if (source > strong_threshold) {
-        strong.push_back(makeDeposit(bin, len, source));
+        Source& src = strong.emplace_back();
+        src.power = source;
+        setDeposit(src.deposit, bin, len, source);
       }
       if (c.ground_multipath && !mat.vegetation) addMultipath(ray, r, power, len, v_radial, out);
     }
@@ -492,12 +549,20 @@ void RadarModel::castAzimuth(int slot, std::int64_t scan_index, CastScratch& scr
   // Keep the strongest kMaxSidelobeSources (ties broken by range: deterministic).
   if (strong.size() > kMaxSidelobeSources) {
     std::partial_sort(strong.begin(), strong.begin() + kMaxSidelobeSources, strong.end(),
-                      [](const Deposit& a, const Deposit& b) {
+                      [](const Source& a, const Source& b) {
                         if (a.power != b.power) return a.power > b.power;
-                        if (a.i0 != b.i0) return a.i0 < b.i0;
-                        return a.i1 < b.i1;
+                        if (a.deposit.i0 != b.deposit.i0) return a.deposit.i0 < b.deposit.i0;
+                        return a.deposit.i1 < b.deposit.i1;
                       });
     strong.resize(kMaxSidelobeSources);
+  }
+  strong_[slot].clear();
+  for (const Source& src : strong) strong_[slot].push_back(src.deposit);
+  std::vector<Deposit>& all = deposits_[slot];
+  all.clear();
+  for (int j = 0; j < m; ++j) {
+    all.insert(all.end(), columns[j].begin(), columns[j].end());
+    fan_end_[static_cast<std::size_t>(slot) * m + j] = static_cast<std::uint32_t>(all.size());
   }
   ray_counts_[slot] = rays;
   surface_counts_[slot] = surfaces;
@@ -521,21 +586,6 @@ void RadarModel::addMultipath(const Ray& ray, double r, double power, double len
   out.push_back(makeDeposit((rb + shift) * inv_res - 0.5 * len, len, gamma * gamma * power));
 }
 
-RadarModel::Deposit RadarModel::makeDeposit(double x0, double len, double power) const {
-  // Clamped into the padded profile; the weights split each end linearly between two bins.
-  const double hi = bins_ + 2.0 * kPad - 2.0;
-  const double a = std::clamp(x0 + kPad, 0.0, hi), b = std::clamp(x0 + len + kPad, 0.0, hi);
-  const int i0 = static_cast<int>(a), i1 = static_cast<int>(b);
-  Deposit d;
-  d.i0 = i0;
-  d.i1 = i1;
-  d.w0 = static_cast<float>(1.0 - (a - i0));
-  d.w1 = static_cast<float>(1.0 - (b - i1));
-  d.power_per_bin = static_cast<float>(std::min(power, kMaxDepositPower) * kPowerScale / len);
-  d.power = static_cast<float>(power);
-  return d;
-}
-
 void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& scratch,
                                RadarScan& out) const {
   // Range profile in exact integer arithmetic (fixed point, kPowerScale units per byte-0 power):
@@ -557,18 +607,13 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   scratch.covered.assign(static_cast<std::size_t>(n_blocks), 0);
   std::uint64_t* D = scratch.profile.data();
   std::uint8_t* covered = scratch.covered.data();
-  // Output bins a deposit can reach: its density covers profile indices [i0, i1], the point
-  // spread 2h more on each side; profile index pad + b is bin b.
-  const int lo_shift = -2 * h - pad, hi_shift = 2 * h - pad, last_bin = bins_ - 1;
   // Signed conversions (every value is below 2^63): SSE2 has no unsigned double -> int64.
-  auto splat = [D, covered, lo_shift, hi_shift, last_bin](const Deposit& d, double gain) {
-    const int b0 = std::max(0, d.i0 + lo_shift), b1 = std::min(last_bin, d.i1 + hi_shift);
-    if (b0 <= b1) {
+  auto splat = [D, covered](const Deposit& d, double gain) {
+    if (d.q0 <= d.q1) {
       // Both end blocks, and the middle ones of long footprints (rare; no memset call).
-      const int q0 = b0 / kBlockBins, q1 = b1 / kBlockBins;
-      covered[q0] = 1;
-      covered[q1] = 1;
-      for (int q = q0 + 1; q < q1; ++q) reinterpret_cast<volatile std::uint8_t*>(covered)[q] = 1;
+      covered[d.q0] = 1;
+      covered[d.q1] = 1;
+      for (int q = d.q0 + 1; q < d.q1; ++q) reinterpret_cast<volatile std::uint8_t*>(covered)[q] = 1;
     }
     const std::int64_t h = static_cast<std::int64_t>(d.power_per_bin * gain + 0.5);
     const std::int64_t a = static_cast<std::int64_t>(static_cast<double>(h) * d.w0 + 0.5);
@@ -578,13 +623,34 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
     D[d.i1] -= static_cast<std::uint64_t>(b);
     D[d.i1 + 1] -= static_cast<std::uint64_t>(h - b);
   };
+  // This azimuth's speckle row, and the deposits the next azimuth adds to its window, are
+  // fetched while the profile is built: both were last touched long ago (the ray casting in
+  // between evicts them), and without the hint every cache line of them is a miss in the loops
+  // below.
+  const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
+  const float* spk = noSpeckleRow();
+  if (speckle_counts_ != nullptr) {
+    const std::uint64_t off =
+        hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
+    spk = speckle_counts_ + off;
+    prefetchRange(spk, sizeof(float) * static_cast<std::size_t>(bins_));
+  }
+  if (k + 1 < n_az) {
+    const std::vector<Deposit>& next = deposits_[static_cast<std::size_t>(k + 1 + 2 * kBeamSpan)];
+    prefetchRange(next.data(), sizeof(Deposit) * next.size());
+  }
   // Main lobe: fans of azimuths k-2..k+2 weighted by the two-way horizontal pattern.
   for (int dk = -kBeamSpan; dk <= kBeamSpan; ++dk) {
+    const std::size_t s = static_cast<std::size_t>(k + dk + kBeamSpan);
+    const Deposit* deposits = deposits_[s].data();
+    std::uint32_t begin = 0;
     for (int j = 0; j < m; ++j) {
-      const std::size_t col = static_cast<std::size_t>(k + dk + kBeamSpan) * m + j;
+      const std::size_t col = s * m + j;
       const double off = dk * azimuth_step_rad_ + column_offsets_[col];
       const double g = h_lut_[static_cast<std::size_t>(std::lround(off / h_lut_step_)) + 3 * 256];
-      for (const Deposit& d : columns_[col]) splat(d, g);
+      const std::uint32_t end = fan_end_[col];
+      for (std::uint32_t i = begin; i < end; ++i) splat(deposits[i], g);
+      begin = end;
     }
   }
   // Sidelobe sources wrap around the rotation (the scan's own azimuths stand in for the
@@ -595,7 +661,6 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
       for (const Deposit& d : strong_[ks + kBeamSpan]) splat(d, g);
     }
   }
-  const std::uint64_t sk = static_cast<std::uint64_t>(scan_index);
   for (std::size_t r = 0; r < rings_.size(); ++r) {
     if (unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k), kRingOn + 16 * r)) <
         c.ring_azimuth_fraction) {
@@ -612,13 +677,6 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   // Receiver: background, streak, speckle, log compression, saturation.
   const bool streak = c.streaks && unit(hashKey(seed_, sk, static_cast<std::uint64_t>(k),
                                                 kStreak)) < c.streak_probability;
-  static const std::vector<float> kNoSpeckle(65536 * 2, 0.0f);
-  const float* spk = kNoSpeckle.data();
-  if (speckle_counts_ != nullptr) {
-    const std::uint64_t off =
-        hashKey(seed_, sk, static_cast<std::uint64_t>(k), kSpeckle) & speckle_mask_;
-    spk = speckle_counts_ + off;
-  }
   // Per block of kBlockBins bins, the compressed level before speckle (counts + 0.5, in
   // `level`). A block no deposit reaches holds the background alone, whose level is tabulated.
   // Elsewhere: the point-spread second difference, plus the background (leakage + floor, raised on
@@ -709,7 +767,6 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   out.range_resolution_m = c.range_resolution_m;
   out.range_offset_m = c.range_offset_m;
   out.encoder_counts_per_rev = c.encoder_counts_per_rev;
-  const Vec3 r_robot_radar = c.T_robot_radar.translation();
   const int n_cast = n_az + 2 * kBeamSpan;
   for (int slot = 0; slot < n_cast; ++slot) {
     const int k = slot - kBeamSpan;
@@ -723,21 +780,6 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     }
   }
   out.stamp = out.azimuth_stamps[n_az / 2];
-  // The sensor pose of each slot is read in the cast pass, slot by slot in time order, so a
-  // trajectory that is still being simulated (sim::TruthWindow) can feed the first azimuths while
-  // the physics produces the later ones.
-  auto slotPose = [this, &truth, &c, start, r_robot_radar](int slot) {
-    const Time t = start + Time::fromNanos(azimuth_period_.ns * (slot - kBeamSpan));
-    const SE3 T_world_robot = truth.poseAt(t);
-    poses_[slot].T_world_radar = T_world_robot * c.T_robot_radar;
-    if (c.doppler) {
-      const Vec6 tw = truth.twistAt(t);
-      const Vec3 v_robot = tw.head<3>() + tw.tail<3>().cross(r_robot_radar);
-      poses_[slot].velocity_world = T_world_robot.rotation() * v_robot;
-    } else {
-      poses_[slot].velocity_world.setZero();
-    }
-  };
 
   // Rings of this scan: a Poisson count (Knuth's method, small means), uniform ranges.
   rings_.clear();
@@ -757,10 +799,14 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
     }
   }
 
+  // The sensor pose of each slot is read in the cast pass, slot by slot in time order, so a
+  // trajectory that is still being simulated (sim::TruthWindow) can feed the first azimuths while
+  // the physics produces the later ones (and the poses are computed in parallel).
   const auto t0 = std::chrono::steady_clock::now();
   const double cast_cpu = pool_->run(n_cast, kChunk, [&](int worker, int slot) {
-    slotPose(slot);
-    castAzimuth(slot, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
+    const AzimuthPose pose = azimuthPose(truth, start + Time::fromNanos(azimuth_period_.ns *
+                                                                        (slot - kBeamSpan)));
+    castAzimuth(slot, pose, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
   });
   const auto t1 = std::chrono::steady_clock::now();
   const double render_cpu = pool_->run(n_az, kChunk, [this, scan_index, &out](int worker, int k) {
