@@ -46,6 +46,7 @@ void readOdometry(const YamlReader& r, odometry::OdometryConfig& c) {
     RTR_READ(*icp, c.icp, point_sigma_m);
     RTR_READ(*icp, c.icp, line_radius_m);
     RTR_READ(*icp, c.icp, line_eigen_ratio);
+    RTR_READ(*icp, c.icp, persistence_points);
   }
   r.validate(c);
 }

@@ -3,6 +3,7 @@
 #include "autonomy/common/robust_loss.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "autonomy/common/config_error.hpp"
@@ -22,6 +23,8 @@ void IcpConfig::validate() const {
               "must be finite and >= 0 (0: point-to-point)");
   checkConfig(line_eigen_ratio > 0.0 && line_eigen_ratio < 1.0, "line_eigen_ratio",
               "must be in (0, 1)");
+  checkConfig(std::isfinite(persistence_points) && persistence_points >= 0.0, "persistence_points",
+              "must be finite and >= 0 (0: every map point weighs 1)");
   checkConfig(converged_translation_m > 0.0, "converged_translation_m", "must be positive");
   checkConfig(converged_rotation_rad > 0.0, "converged_rotation_rad", "must be positive");
   checkConfig(min_matched_points >= 1, "min_matched_points", "must be at least 1");
@@ -72,11 +75,12 @@ Vec3 pointError(const Vec3& p_map, const Vec3& p_robot, const SE3& T,
 }
 
 IcpMap::IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
-               std::vector<PointMoments> moments)
+               std::vector<PointMoments> moments, double persistence_points)
     : tree_(std::move(points)),
       radius_m_(line_radius_m),
       eigen_ratio_(line_eigen_ratio),
       moments_(std::move(moments)),
+      persistence_points_(persistence_points),
       known_(tree_.size(), 0),
       projection_(tree_.size(), Mat3::Identity()) {}
 
@@ -102,6 +106,11 @@ Vec3 IcpMap::lineDirection(int index) const {
   const Vec3 ev = eig.eigenvalues();
   if (!(ev(2) > 0.0) || ev(1) >= eigen_ratio_ * ev(2)) return Vec3::Zero();
   return eig.eigenvectors().col(2);
+}
+
+double IcpMap::weight(int index) const {
+  if (persistence_points_ <= 0.0 || moments_.size() != tree_.size()) return 1.0;
+  return std::min(1.0, moments_[static_cast<std::size_t>(index)].count / persistence_points_);
 }
 
 const Mat3& IcpMap::projection(int index) const {
@@ -171,12 +180,14 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
     const Mat3& P = map.projection(nn->index);
     const Vec3 e = P * pointError(tree.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
     const double u = e.squaredNorm() * inv_s2;
-    const double w = inv_s2 * loss.weight(u);  // IRLS weight of the Cauchy loss, eq. (10)
+    // IRLS weight of the Cauchy loss, eq. (10), times the map point's persistence weight.
+    const double persistence = map.weight(nn->index);
+    const double w = inv_s2 * loss.weight(u) * persistence;
     const Eigen::Matrix<double, 3, 6> PJe = P * Je;
     block.H.noalias() += w * PJe.transpose() * PJe;
     block.g.noalias() += w * PJe.transpose() * e;
     block.empty = false;
-    lin.cost += loss.cost(u);
+    lin.cost += persistence * loss.cost(u);
     ++lin.matched;
   }
   if (have_pose) block.flush(pose, H, g);

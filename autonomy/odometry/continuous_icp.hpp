@@ -55,6 +55,18 @@ struct IcpConfig {
   /// third of the spread along it. line_radius_m = 0 gives point-to-point everywhere.
   double line_radius_m = 1.0;
   double line_eigen_ratio = 0.1;
+  /// Persistence weight: a residual paired with a map point whose voxel has collected c points
+  /// (VoxelMap moments: about one per scan that observed it) is weighted min(1, c /
+  /// persistence_points); 0 weighs every map point 1. Structure fixed in the world (posts, bushes,
+  /// walls) is re-observed scan after scan; diffuse ground clutter (speckle peaks on grass slopes
+  /// at 30-65 m) and sensor-fixed artefacts land in a fresh voxel each scan. In the sparse east of
+  /// the simulated Mars Dome Loop such returns are ~90% of a scan, and unweighted they pulled the
+  /// teach odometry's along-track estimate 20-80% off over seconds (10.3% KITTI drift on that
+  /// 130 m; the teach map's vertices went backwards), so the repeats localized against a map
+  /// that was wrong along the path. Weighted by persistence with 8 (2 s of scans at 4 Hz; 5-12
+  /// gave 3.0-3.5% there, flat ground 1.8%): 3.3%. RadarGyroOdometry caps it at the number of
+  /// scans in the map, so the first scans of a drive are weighed as before.
+  double persistence_points = 8.0;
   /// Convergence: step below these (m, rad) once the pairing distance is at its final value.
   double converged_translation_m = 1e-3;
   double converged_rotation_rad = 1e-4;
@@ -115,17 +127,20 @@ struct IcpResult {
 class IcpMap {
  public:
   IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
-         std::vector<PointMoments> moments = {});
+         std::vector<PointMoments> moments = {}, double persistence_points = 0.0);
   const KdTree<3>& tree() const { return tree_; }
   /// P_m: I, or I - l l^T for a point on a line (eq. (9)).
   const Mat3& projection(int index) const;
   /// The line direction at the point, or zero when it is not on a line.
   Vec3 lineDirection(int index) const;
+  /// The persistence weight of residuals paired with the point (1 without moments).
+  double weight(int index) const;
 
  private:
   KdTree<3> tree_;
   double radius_m_, eigen_ratio_;
   std::vector<PointMoments> moments_;
+  double persistence_points_;
   mutable std::vector<std::int8_t> known_;  // 0 unknown, 1 computed
   mutable std::vector<Mat3> projection_;
 };

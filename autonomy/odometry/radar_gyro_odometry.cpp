@@ -205,8 +205,11 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
       if (!priors.gyro_bias && priors.gyro_rate_radps) *priors.gyro_rate_radps -= bias_;
     }
     result.gyro_used = priors.gyro_dpsi_rad.has_value();
+    // A voxel of the first scans cannot have been observed more often than the map has scans.
+    const double persistence =
+        std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
     const IcpMap icp_map(map_.points(), config_.icp.line_radius_m, config_.icp.line_eigen_ratio,
-                         map_.moments());
+                         map_.moments(), persistence);
     const IcpResult icp = solveIcp(points, icp_map, guess, priors, config_.icp);
     result.iterations = icp.iterations;
     result.matched_ratio = icp.matched_ratio;

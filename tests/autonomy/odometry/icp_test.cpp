@@ -1,9 +1,12 @@
 // Continuous-time ICP (eqs. 9-11): known SE(2) and SE(3) offsets recovered from perturbed starts,
 // forward and inverse, on independently sampled surfaces; motion compensation undoing the shear of
 // a scan taken while rotating; point-to-line residuals removing the bias of pairing samples that
-// sit at different places along a surface.
+// sit at different places along a surface; persistence weights keeping returns that are not fixed
+// in the world (seen once) from pulling the estimate.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "autonomy/odometry/continuous_icp.hpp"
@@ -248,6 +251,65 @@ TEST(IcpMap, LineDirectionOnAWallOnly) {
   }
   EXPECT_EQ(IcpMap(two, 1.0, 0.1).lineDirection(0), Vec3::Zero());
   EXPECT_NEAR(std::abs(IcpMap(two, 1.0, 0.1, moments).lineDirection(0).x()), 1.0, 1e-9);
+}
+
+
+TEST(IcpMap, PersistenceWeightFollowsTheVoxelCount) {
+  const std::vector<Vec3> pts{Vec3(0, 0, 0), Vec3(5, 0, 0), Vec3(10, 0, 0)};
+  std::vector<PointMoments> moments(3);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < (i == 0 ? 1 : i == 1 ? 4 : 12); ++k) moments[i].add(pts[i]);
+  const IcpMap weighted(pts, 1.0, 0.1, moments, 8.0);
+  EXPECT_DOUBLE_EQ(weighted.weight(0), 1.0 / 8.0);
+  EXPECT_DOUBLE_EQ(weighted.weight(1), 4.0 / 8.0);
+  EXPECT_DOUBLE_EQ(weighted.weight(2), 1.0);  // capped
+  EXPECT_DOUBLE_EQ(IcpMap(pts, 1.0, 0.1, moments, 0.0).weight(0), 1.0);  // off
+  EXPECT_DOUBLE_EQ(IcpMap(pts, 1.0, 0.1, {}, 8.0).weight(0), 1.0);       // no moments: no counts
+}
+
+TEST(ContinuousIcp, PersistenceWeightsReduceThePullOfSensorFixedReturns) {
+  // The robot moved 0.6 m forward since the map's scans. The world holds 16 posts, seen by many
+  // scans (voxel count 30). Every scan also holds 120 returns fixed to the sensor, not to the world
+  // (the same points in the robot frame, like range rings, or clutter whose extent follows the
+  // sensor's range): in the map they were seen once, from the old pose (count 1). Unweighted they
+  // outnumber the posts and hold the estimate at the old pose (the odometry comes out short). A
+  // persistence weight of 1/p per single observation shrinks that pull roughly as 1/p.
+  Rng rng = makeRng(11, "test/icp_persistence");
+  std::vector<Vec3> posts, clutter_robot;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 16.0, r = rng.uniform(8.0, 20.0);
+    posts.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
+  }
+  for (int i = 0; i < 120; ++i) {
+    const double a = rng.uniform(0.0, 2.0 * std::numbers::pi), r = rng.uniform(25.0, 40.0);
+    clutter_robot.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
+  }
+  const SE3 T_true(SO3(), Vec3(0.6, 0.0, 0.0));  // the map's frame is the old robot pose
+  std::vector<Vec3> map_points = posts;
+  std::vector<PointMoments> moments(posts.size());
+  for (std::size_t i = 0; i < posts.size(); ++i)
+    for (int k = 0; k < 30; ++k) moments[i].add(posts[i]);
+  for (const Vec3& c : clutter_robot) {
+    map_points.push_back(c);
+    moments.emplace_back().add(c);
+  }
+  std::vector<IcpPoint> scan = asScan(posts, T_true);
+  for (const Vec3& c : clutter_robot) scan.push_back({c, Time{}});
+  IcpConfig cfg;
+  cfg.max_iterations = 40;
+  cfg.line_radius_m = 0.0;
+  double error[3];
+  const double persistence[3] = {0.0, 10.0, 30.0};
+  for (int k = 0; k < 3; ++k) {
+    const IcpMap map(map_points, 0.0, 0.1, moments, persistence[k]);
+    const IcpResult r = solveIcp(scan, map, TrajectoryState{}, {}, cfg);
+    error[k] = poseError(r.state.T_world_robot, T_true).translation_m;
+  }
+  std::printf("0.6 m forward: error unweighted %.3f m, persistence 10: %.3f m, 30: %.3f m\n", error[0],
+              error[1], error[2]);
+  EXPECT_GT(error[0], 0.5);  // the failure the weights address
+  EXPECT_LT(error[1], 0.6 * error[0]);
+  EXPECT_LT(error[2], 0.5 * error[1]);
 }
 
 }  // namespace
