@@ -12,6 +12,14 @@ phases:
       wander_m: 0.03
   - kind: repeat
     count: 3
+# The teach odometry weighs ICP matches by how often their map voxel was observed (autonomy/
+# odometry/continuous_icp.hpp, persistence_points): in the sparse east ~90% of a scan is diffuse
+# grass-slope clutter at 30-65 m that otherwise pulls the along-track estimate off (teach drift on
+# that 130 m: 10.3% unweighted, 3.3% weighted). Not yet the default: see the config's comment.
+autonomy:
+  odometry:
+    icp:
+      persistence_points: 8
 recording:
   radar: true
   truth_rate_hz: 100

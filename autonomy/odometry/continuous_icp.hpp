@@ -66,7 +66,11 @@ struct IcpConfig {
   /// that was wrong along the path. Weighted by persistence with 8 (2 s of scans at 4 Hz; 5-12
   /// gave 3.0-3.5% there, flat ground 1.8%): 3.3%. RadarGyroOdometry caps it at the number of
   /// scans in the map, so the first scans of a drive are weighed as before.
-  double persistence_points = 8.0;
+  /// Off (0) by default for now: with 8 the analytic corridor of RadarGyroOdometry's
+  /// CorridorLengthIsRecoveredWithPointToLineResiduals comes out 2.8% short (limit 0.3%; likely
+  /// because a long-lived voxel keeps its first point, which on posts seen from changing angles
+  /// holds the estimate back). scenarios/mars_dome_loop.yaml turns it on (8).
+  double persistence_points = 0.0;
   /// Convergence: step below these (m, rad) once the pairing distance is at its final value.
   double converged_translation_m = 1e-3;
   double converged_rotation_rad = 1e-4;
