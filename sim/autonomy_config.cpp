@@ -68,6 +68,7 @@ void readTeachMap(const YamlReader& r, mapping::TeachMapConfig& c) {
   }
   RTR_READ(r, c, submap_scans);
   RTR_READ(r, c, submap_voxel_m);
+  RTR_READ(r, c, submap_max_points);
   r.validate(c);
 }
 

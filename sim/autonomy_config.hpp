@@ -11,7 +11,8 @@
 //                    map_lifetime_scans, scan_voxel_m, icp: {max_iterations, initial_pairing_m,
 //                    final_pairing_m, cauchy_k, point_sigma_m}}
 //     teach_map:    (vertex and submap spacing, see mapping::TeachMapConfig; submap_source:
-//                    recent_scans|sliding_map, submap_scans, submap_voxel_m)
+//                    recent_scans|sliding_map, submap_scans, submap_voxel_m,
+//                    submap_max_points)
 //     localization: {min_matched_points, min_matched_ratio, max_consecutive_poor,
 //                    prior_translation_sigma_m, prior_rotation_sigma_rad, scan_voxel_m,
 //                    scan_min_range_m, nearest_submap,

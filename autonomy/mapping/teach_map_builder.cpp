@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <numbers>
-#include <unordered_set>
+#include <algorithm>
+#include <unordered_map>
 #include <vector>
 
 namespace rtr::mapping {
@@ -22,6 +23,7 @@ void TeachMapConfig::validate() const {
               "submap_max_range_m", "must be in (0, 327.67] m (the int16 storage range)");
   checkConfig(submap_scans >= 1, "submap_scans", "must be >= 1");
   checkConfig(submap_voxel_m >= 0.0, "submap_voxel_m", "must be >= 0 (0 keeps every point)");
+  checkConfig(submap_max_points >= 0, "submap_max_points", "must be >= 0 (0 keeps every cell)");
   checkConfig(edge_translation_sigma_fraction >= 0.0, "edge_translation_sigma_fraction", "must be >= 0");
   checkConfig(edge_translation_sigma_floor_m > 0.0, "edge_translation_sigma_floor_m", "must be > 0");
   checkConfig(edge_rotation_sigma_rad_per_m >= 0.0, "edge_rotation_sigma_rad_per_m", "must be >= 0");
@@ -55,21 +57,49 @@ SubmapId TeachMapBuilder::makeSubmap(VertexId vertex, const SE3& T_world_vertex,
     points.reserve(map_points_world.size());
     for (const Vec3& p : map_points_world) keep(p);
   } else {
-    // One point per cell of the vertex frame, the newest scan's first: deterministic.
-    std::unordered_set<std::uint64_t> cells;
+    // One point per cell of the vertex frame, the newest scan's first, with the number of scans
+    // that returned the cell; then the cap (see submap_max_points). Deterministic: cells keep
+    // their first-seen order, and the ranking is a stable sort.
+    struct Cell {
+      Vec2 p;
+      int scans;
+      int last_scan;
+      double range2;
+    };
+    std::vector<Cell> kept;
+    std::unordered_map<std::uint64_t, std::size_t> index;
     const double inv = config_.submap_voxel_m > 0.0 ? 1.0 / config_.submap_voxel_m : 0.0;
+    int k = 0;
     for (const std::vector<Vec3>& scan : recent_scans_world_) {
-      for (const Vec3& p : scan) {
-        const std::size_t before = points.size();
-        keep(p);
-        if (points.size() == before || inv == 0.0) continue;
-        const Vec2& q = points.back();
+      for (const Vec3& p_world : scan) {
+        const Vec2 q = (T_vertex_world * p_world).head<2>();
+        if (q.squaredNorm() > max2) continue;
+        if (inv == 0.0) {
+          kept.push_back({q, 1, k, q.squaredNorm()});
+          continue;
+        }
         const auto cx = static_cast<std::int64_t>(std::floor(q.x() * inv));
         const auto cy = static_cast<std::int64_t>(std::floor(q.y() * inv));
         const std::uint64_t key = (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
-        if (!cells.insert(key).second) points.pop_back();
+        const auto [it, fresh] = index.try_emplace(key, kept.size());
+        if (fresh) {
+          kept.push_back({q, 1, k, q.squaredNorm()});
+        } else if (Cell& c = kept[it->second]; c.last_scan != k) {
+          ++c.scans;
+          c.last_scan = k;
+        }
       }
+      ++k;
     }
+    const auto cap = static_cast<std::size_t>(config_.submap_max_points);
+    if (cap > 0 && kept.size() > cap) {
+      std::stable_sort(kept.begin(), kept.end(), [](const Cell& a, const Cell& b) {
+        return a.scans != b.scans ? a.scans > b.scans : a.range2 < b.range2;
+      });
+      kept.resize(cap);
+    }
+    points.reserve(kept.size());
+    for (const Cell& c : kept) points.push_back(c.p);
   }
   const auto id = static_cast<SubmapId>(map_.submaps.size());
   map_.submaps.push_back(Submap::fromPoints(id, vertex, points));

@@ -11,7 +11,8 @@
 //
 // What a submap holds (TeachMapConfig::submap_source): by default the last `submap_scans` scans,
 // each placed with the odometry pose of its own stamp, expressed in the new vertex's frame, one
-// point per `submap_voxel_m` cell (newest scan first). REFERENCE.md §1.3 copies the odometry's
+// point per `submap_voxel_m` cell (newest scan first), at most `submap_max_points` of them (the
+// cells more scans returned, then the nearest). REFERENCE.md §1.3 copies the odometry's
 // sliding map instead (kSlidingMap, kept for comparison), but that map keeps the first point of a
 // voxel for as long as the voxel is re-observed (KISS-ICP): a wall in view for 30 m is still
 // represented by where the odometry placed it 30 m ago, so the teach odometry's drift over that
@@ -45,11 +46,23 @@ struct TeachMapConfig {
   };
   SubmapSource submap_source = SubmapSource::kRecentScans;
   /// kRecentScans: scans kept (3 = the 0.75 s span the sliding map nominally covers; measured on
-  /// the simulated Parking Loop, 2..5 localize within 0.3 cm of each other, and 3 keeps maps at
-  /// 4.6 MB/km, under the 5 MB/km budget) and the cell of the one point kept per cell (m): 0.5,
-  /// the sliding map's voxel, so a submap costs what a sliding-map copy costs.
+  /// the simulated Parking Loop, 2..5 localize within 0.3 cm of each other) and the cell of the
+  /// one point kept per cell (m): 0.5, the sliding map's voxel, so a submap costs what a
+  /// sliding-map copy costs.
   int submap_scans = 3;
   double submap_voxel_m = 0.5;
+  /// kRecentScans: at most this many points per submap (0 = no cap). Where the scans fill more
+  /// cells (grass, bushes: up to 9000 on the Grassy Loop), the cells that more of the submap's
+  /// scans returned are kept first (a cell all three scans hit is a persistent reflector; one hit
+  /// by a single scan is mostly vegetation speckle or a far cell between azimuths), and among
+  /// equals the nearest (the repeat scan is densest near the robot, so near cells pair most
+  /// points). 2000, measured on the simulated field routes by `rtr localization replay` of 0.35 m
+  /// offset drives: it keeps the map under 5 MB/km (Grassy 12.5 -> 4.5, Parking 4.9 -> 4.3) and
+  /// the lateral error unchanged (Grassy 2.63 -> 2.61 cm RMSE, Parking 1.98 -> 1.91 cm), where
+  /// 1000 let 2 % of the Grassy scans fall to poor matches. Ranking by range alone lost 2.5 % of
+  /// the Grassy scans to poor matches (far scan points found no partner) and a coarser voxel
+  /// instead of a cap doubled the heading error (0.15 -> 0.28 deg).
+  int submap_max_points = 2000;
   /// Edge covariance model when the odometry gives none: sigma = floor + fraction * distance
   /// for translation (1% drift: published radar odometry is 0.6-2%, REFERENCE.md §4) and
   /// sigma = floor + rate * distance for rotation (0.01 deg/m).

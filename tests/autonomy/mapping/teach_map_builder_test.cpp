@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <span>
 
 #include "autonomy/mapping/teach_map_builder.hpp"
 #include "autonomy/odometry/voxel_map.hpp"
@@ -256,6 +258,81 @@ TEST(TeachMapBuilder, RotationAloneMakesVerticesAndCovariancesCompound) {
   EXPECT_EQ(b.map().submaps.size(), 4u);
 }
 
+// The point cap (submap_max_points): three scans over distinct 0.5 m cells of the new vertex's
+// frame: 60 cells returned by all three scans (posts), 500 by two, 3000 by one (speckle). Under a
+// cap of 2000 the submap keeps every three- and two-scan cell and, of the one-scan cells, exactly
+// the 1440 nearest; without a cap it keeps every cell; the result does not depend on anything but
+// the input.
+struct CappedTeach {
+  std::vector<Vec2> cells_vertex[4];  // by the number of scans that return them (1..3)
+  TeachMap teach(int cap) const {
+    TeachMapConfig cfg;
+    cfg.submap_max_points = cap;
+    TeachMapBuilder b(cfg);
+    // Frames 0..2 at x = 0 (vertex 0 at frame 0), frame 3 at x = 2: vertex 1 and its submap from
+    // scans 1..3. Scan 1 sees the one-scan cells, scans 1 and 3 the two-scan cells.
+    for (int k = 0; k < 4; ++k) {
+      const double x = k < 3 ? 0.0 : 2.0;
+      std::vector<Vec3> scan;
+      auto see = [&](const Vec2& q_vertex) { scan.emplace_back(q_vertex.x() + 2.0 - x, q_vertex.y(), 0.0); };
+      if (k >= 1) for (const Vec2& q : cells_vertex[3]) see(q);
+      if (k == 1 || k == 3) for (const Vec2& q : cells_vertex[2]) see(q);
+      if (k == 1) for (const Vec2& q : cells_vertex[1]) see(q);
+      OdometryFrame f;
+      f.stamp = Time::fromMillis(250 * k);
+      f.T_world_robot = SE3::fromXyYaw(x, 0.0, 0.0);
+      f.scan_points_robot = scan;
+      b.add(f);
+    }
+    return b.release();
+  }
+  CappedTeach() {
+    Rng rng = makeRng(8, "test/mapping/capped_teach");
+    std::vector<std::pair<int, int>> grid;
+    for (int i = -100; i < 100; ++i)
+      for (int j = -100; j < 100; ++j) grid.emplace_back(i, j);
+    for (std::size_t i = grid.size() - 1; i > 0; --i) std::swap(grid[i], grid[rng.below(i + 1)]);
+    std::size_t next = 0;
+    for (const auto& [level, n] : {std::pair{3, 60}, {2, 500}, {1, 3000}}) {
+      for (int m = 0; m < n; ++m, ++next) {
+        // Within 0.2 m of the cell centre: the 1 cm quantisation cannot move it to another cell.
+        const auto [i, j] = grid[next];
+        cells_vertex[level].emplace_back(0.5 * i + 0.25 + rng.uniform(-0.2, 0.2), 0.5 * j + 0.25 + rng.uniform(-0.2, 0.2));
+      }
+    }
+  }
+};
+
+std::set<std::pair<long, long>> cellsOf(std::span<const Vec2> points) {
+  std::set<std::pair<long, long>> out;
+  for (const Vec2& p : points) out.emplace(std::lround(std::floor(p.x() / 0.5)), std::lround(std::floor(p.y() / 0.5)));
+  return out;
+}
+
+TEST(TeachMapBuilder, PointCapKeepsTheCellsMoreScansReturnedThenTheNearest) {
+  const CappedTeach t;
+  const TeachMap capped = t.teach(2000);
+  ASSERT_EQ(capped.submaps.size(), 2u);
+  const Submap& s = capped.submaps[1];
+  ASSERT_EQ(s.points.size(), 2000u);
+  const auto kept = cellsOf(s.points);
+  ASSERT_EQ(kept.size(), 2000u);  // one point per cell
+  for (int level : {3, 2}) {
+    for (const auto& c : cellsOf(t.cells_vertex[level])) EXPECT_TRUE(kept.count(c)) << level;
+  }
+  std::vector<Vec2> singles = t.cells_vertex[1];
+  std::sort(singles.begin(), singles.end(), [](const Vec2& a, const Vec2& b) { return a.norm() < b.norm(); });
+  const auto nearest = cellsOf(std::span(singles).first(2000 - 560));
+  const auto farther = cellsOf(std::span(singles).subspan(2000 - 560));
+  for (const auto& c : nearest) EXPECT_TRUE(kept.count(c));
+  for (const auto& c : farther) EXPECT_FALSE(kept.count(c));
+
+  const TeachMap uncapped = t.teach(0);
+  EXPECT_EQ(uncapped.submaps[1].points.size(), 3560u);
+  const TeachMap again = t.teach(2000);
+  EXPECT_TRUE(again.submaps[1].points == s.points);
+}
+
 TEST(TeachMapBuilder, ConfigValidationNamesTheKey) {
   TeachMapConfig c;
   c.submap_translation_m = 0.1;
@@ -272,6 +349,14 @@ TEST(TeachMapBuilder, ConfigValidationNamesTheKey) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "submap_scans: must be >= 1");
+  }
+  TeachMapConfig e;
+  e.submap_max_points = -1;
+  try {
+    e.validate();
+    FAIL();
+  } catch (const ConfigError& err) {
+    EXPECT_STREQ(err.what(), "submap_max_points: must be >= 0 (0 keeps every cell)");
   }
 }
 
