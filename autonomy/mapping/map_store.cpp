@@ -22,7 +22,7 @@ const char* const kSchema = R"sql(
 CREATE TABLE metadata (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE vertices (id INTEGER PRIMARY KEY, stamp_ns INTEGER NOT NULL, T_world_vertex BLOB NOT NULL,
                        submap_id INTEGER NOT NULL);
-CREATE TABLE edges (from_id INTEGER NOT NULL, to_id INTEGER NOT NULL, T_from_to BLOB NOT NULL,
+CREATE TABLE edges (from_id INTEGER NOT NULL, to_id INTEGER NOT NULL, T_from_to BLOB,
                     covariance BLOB NOT NULL, PRIMARY KEY (from_id, to_id));
 CREATE TABLE submaps (id INTEGER PRIMARY KEY, vertex_id INTEGER NOT NULL, num_points INTEGER NOT NULL,
                       points BLOB NOT NULL);
@@ -45,6 +45,7 @@ class Statement {
   void bind(int k, std::span<const std::uint8_t> v) {
     check(sqlite3_bind_blob(stmt_, k, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
+  void bindNull(int k) { check(sqlite3_bind_null(stmt_, k)); }
   /// Steps once: true while rows come.
   bool step() {
     const int rc = sqlite3_step(stmt_);
@@ -58,6 +59,7 @@ class Statement {
     sqlite3_reset(stmt_);
   }
   std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
+  bool isNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   std::string text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
     return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
@@ -126,27 +128,46 @@ SE3 decodePose(std::span<const std::uint8_t> b, const std::filesystem::path& pat
   return SE3(SO3(C), t);
 }
 
+// Version 2 stores a covariance without off-diagonal entries (the builder's model covariance) as
+// its 6 diagonal float64 only; version 1 and any other covariance as the 21 of the upper triangle.
+bool isPositiveZero(double x) { return std::bit_cast<std::uint64_t>(x) == 0; }
+
 std::vector<std::uint8_t> encodeCovariance(const Mat6& M) {
+  bool diagonal = true;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) diagonal = diagonal && (r == c || isPositiveZero(M(r, c)));
   std::vector<double> v;
   for (int r = 0; r < 6; ++r)
-    for (int c = r; c < 6; ++c) v.push_back(M(r, c));
+    for (int c = r; c < 6; ++c)
+      if (!diagonal || r == c) v.push_back(M(r, c));
   std::vector<std::uint8_t> out(v.size() * sizeof(double));
   std::memcpy(out.data(), v.data(), out.size());
   return out;
 }
 
-Mat6 decodeCovariance(std::span<const std::uint8_t> b, const std::filesystem::path& path) {
+Mat6 decodeCovariance(std::span<const std::uint8_t> b, const std::filesystem::path& path, int format_version) {
   double v[21];
-  if (b.size() != sizeof v) throw MapStoreError(path, "corrupt map: an edge covariance has the wrong size");
-  std::memcpy(v, b.data(), sizeof v);
-  for (const double x : v) {
-    if (!std::isfinite(x)) throw MapStoreError(path, "corrupt map: an edge covariance is not finite");
+  const bool diagonal = format_version >= 2 && b.size() == 6 * sizeof(double);
+  if (!diagonal && b.size() != sizeof v) {
+    throw MapStoreError(path, "corrupt map: an edge covariance has the wrong size");
   }
-  Mat6 M;
+  std::memcpy(v, b.data(), b.size());
+  for (std::size_t k = 0; k < b.size() / sizeof(double); ++k) {
+    if (!std::isfinite(v[k])) throw MapStoreError(path, "corrupt map: an edge covariance is not finite");
+  }
+  Mat6 M = Mat6::Zero();
   int k = 0;
   for (int r = 0; r < 6; ++r)
-    for (int c = r; c < 6; ++c) M(r, c) = M(c, r) = v[k++];
+    for (int c = r; c < 6; ++c)
+      if (!diagonal || r == c) M(r, c) = M(c, r) = v[k++];
   return M;
+}
+
+// The relative pose of an edge's vertices by the expression TeachMapBuilder uses: version 2
+// stores an edge transform only when it differs from this in any bit (after a pose-graph
+// optimisation, say), and the loader recomputes it from the same stored bits otherwise.
+SE3 relativePose(const PoseGraph& g, VertexId from, VertexId to) {
+  return g.vertex(from).T_world_vertex.inverse() * g.vertex(to).T_world_vertex;
 }
 
 sqlite3* openExisting(const std::filesystem::path& path) {
@@ -168,8 +189,9 @@ sqlite3* openExisting(const std::filesystem::path& path) {
   return db;
 }
 
-// Verifies that `db` is an rtr map this build can read; throws otherwise.
-void checkFormat(sqlite3* db, const std::filesystem::path& path) {
+// Verifies that `db` is an rtr map this build can read and returns its format version; throws
+// otherwise.
+int checkFormat(sqlite3* db, const std::filesystem::path& path) {
   std::int64_t app_id = 0;
   try {
     app_id = pragmaInt(db, path, "PRAGMA application_id");
@@ -179,13 +201,15 @@ void checkFormat(sqlite3* db, const std::filesystem::path& path) {
   }
   if (app_id != kApplicationId) throw MapStoreError(path, "not an rtr teach map (foreign SQLite file)");
   const std::int64_t version = pragmaInt(db, path, "PRAGMA user_version");
-  if (version != kMapFormatVersion) {
+  if (version < kOldestReadableMapFormatVersion || version > kMapFormatVersion) {
     throw MapStoreError(path, "map format version " + std::to_string(version) +
-                                  " is not supported by this build (it reads version " +
+                                  " is not supported by this build (it reads versions " +
+                                  std::to_string(kOldestReadableMapFormatVersion) + " to " +
                                   std::to_string(kMapFormatVersion) + ")");
   }
   Statement check(db, path, "PRAGMA quick_check");
   if (check.step() && check.text(0) != "ok") throw MapStoreError(path, "corrupt map: " + check.text(0));
+  return static_cast<int>(version);
 }
 
 // Closes on scope exit.
@@ -265,7 +289,12 @@ void MapWriter::appendVertex(const TeachMap& map, VertexId id) {
       Statement put_e(db_, path_, "INSERT INTO edges (from_id, to_id, T_from_to, covariance) VALUES (?, ?, ?, ?)");
       put_e.bind(1, e.from);
       put_e.bind(2, e.to);
-      put_e.bind(3, encodePose(e.T_from_to));
+      const std::vector<std::uint8_t> T = encodePose(e.T_from_to);
+      if (T == encodePose(relativePose(map.graph, e.from, e.to))) {
+        put_e.bindNull(3);
+      } else {
+        put_e.bind(3, T);
+      }
       put_e.bind(4, encodeCovariance(e.covariance));
       put_e.run();
     }
@@ -298,7 +327,7 @@ void saveMap(const TeachMap& map, const std::filesystem::path& path) {
 
 TeachMap loadMap(const std::filesystem::path& path) {
   Db db{openExisting(path)};
-  checkFormat(db.db, path);
+  const int version = checkFormat(db.db, path);
   TeachMap map;
   {
     Statement q(db.db, path, "SELECT key, value FROM metadata");
@@ -370,8 +399,13 @@ TeachMap loadMap(const std::filesystem::path& path) {
         throw MapStoreError(path, "corrupt map: edge " + std::to_string(e.from) + " -> " + std::to_string(e.to) +
                                       " joins missing vertices");
       }
-      e.T_from_to = decodePose(q.blob(2), path, "an edge transform");
-      e.covariance = decodeCovariance(q.blob(3), path);
+      if (q.isNull(2)) {
+        if (version < 2) throw MapStoreError(path, "corrupt map: an edge transform is missing");
+        e.T_from_to = relativePose(map.graph, e.from, e.to);
+      } else {
+        e.T_from_to = decodePose(q.blob(2), path, "an edge transform");
+      }
+      e.covariance = decodeCovariance(q.blob(3), path, version);
       map.graph.addEdge(e);
     }
   }
@@ -381,7 +415,10 @@ TeachMap loadMap(const std::filesystem::path& path) {
 MapFileInfo inspectMap(const std::filesystem::path& path) {
   const TeachMap map = loadMap(path);  // recovers a crash log, so the sizes below are final
   MapFileInfo info;
-  info.format_version = kMapFormatVersion;
+  {
+    Db db{openExisting(path)};
+    info.format_version = checkFormat(db.db, path);
+  }
   info.software_version = map.metadata.software_version;
   info.name = map.metadata.name;
   info.vertices = map.graph.numVertices();

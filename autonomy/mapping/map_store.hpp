@@ -1,15 +1,20 @@
 #pragma once
 // The persistent teach map: one SQLite file per map (DESIGN.md §1: the stack's only file access).
 //
-// Layout (format version 1, PRAGMA application_id 'RTRM', PRAGMA user_version 1):
+// Layout (format version 2, PRAGMA application_id 'RTRM', PRAGMA user_version 2):
 //   metadata(key TEXT PRIMARY KEY, value TEXT)  format_version, software_version, name
 //   vertices(id, stamp_ns, T_world_vertex BLOB, submap_id)
-//   edges(from_id, to_id, T_from_to BLOB, covariance BLOB)
+//   edges(from_id, to_id, T_from_to BLOB or NULL, covariance BLOB)
 //   submaps(id, vertex_id, num_points, points BLOB)  points: encodeSubmapPoints() (checksummed)
 // Transforms are 12 little-endian float64 (the 3x4 [C | r], row-major); covariances are the 21
-// float64 of the upper triangle, row by row. A vertex's T_vertex_submap is not stored: it is
-// recomputed from the two vertices' poses by the expression the builder uses, so it too
-// round-trips bit for bit (and saves 96 bytes per vertex, about 0.3 MB per km).
+// float64 of the upper triangle, row by row, or the 6 float64 of the diagonal when every
+// off-diagonal entry is +0 (the builder's model covariance, what a teach without odometry
+// covariances stores). A vertex's T_vertex_submap is not stored, and an edge's T_from_to is NULL
+// when it equals, bit for bit, the relative pose of its two vertices: both are recomputed from
+// the vertices' stored poses by the expressions the builder uses, so they round-trip bit for bit.
+// Together these save about 280 bytes per vertex on disk (0.56 MB per km at a vertex every 0.5 m;
+// measured on the synthetic dense teach of map_store_test, 4.71 -> 3.77 MB/km).
+// Version 1 (every edge transform stored, covariances always 21 values) is still read.
 //
 // Crash safety: the file is in WAL mode and each vertex (with the edge arriving at it and the
 // submap it owns) is one transaction, so a process killed during a teach loses at most the vertex
@@ -35,7 +40,8 @@ class MapStoreError : public std::runtime_error {
       : std::runtime_error(path.string() + ": " + message) {}
 };
 
-inline constexpr int kMapFormatVersion = 1;
+inline constexpr int kMapFormatVersion = 2;
+inline constexpr int kOldestReadableMapFormatVersion = 1;
 
 /// Writes a teach map incrementally. Not thread-safe; one writer per file.
 class MapWriter {
@@ -71,7 +77,7 @@ TeachMap loadMap(const std::filesystem::path& path);
 
 /// What `rtr map info` reports.
 struct MapFileInfo {
-  int format_version = 0;
+  int format_version = 0;  ///< Of the file (this build writes kMapFormatVersion).
   std::string software_version;
   std::string name;
   std::size_t vertices = 0;

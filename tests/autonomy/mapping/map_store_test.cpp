@@ -108,6 +108,99 @@ TEST_F(MapStoreTest, RoundTripIsBitExactAndLeavesOneFile) {
   EXPECT_EQ(info.bytes_on_disk, fs::file_size(p));
 }
 
+std::vector<std::uint8_t> doubleBytes(const std::vector<double>& v) {
+  std::vector<std::uint8_t> out(v.size() * sizeof(double));
+  std::memcpy(out.data(), v.data(), out.size());
+  return out;
+}
+
+/// Rewrites the edges of a map file in the version 1 layout (every transform stored, covariances
+/// as the 21 values of the upper triangle) from `map`, and labels the file version 1.
+void rewriteAsVersion1(const fs::path& p, const TeachMap& map) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE edges SET T_from_to = ?, covariance = ? WHERE from_id = ? AND to_id = ?",
+                               -1, &st, nullptr), SQLITE_OK);
+  for (const Edge& e : map.graph.edges()) {
+    std::vector<double> T, C;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) T.push_back(e.T_from_to.rotation().matrix()(r, c));
+      T.push_back(e.T_from_to.translation()(r));
+    }
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) C.push_back(e.covariance(r, c));
+    const auto tb = doubleBytes(T), cb = doubleBytes(C);
+    sqlite3_bind_blob(st, 1, tb.data(), static_cast<int>(tb.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_blob(st, 2, cb.data(), static_cast<int>(cb.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int64(st, 3, e.from);
+    sqlite3_bind_int64(st, 4, e.to);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_reset(st);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  execSql(p, "PRAGMA user_version = 1");
+}
+
+std::int64_t queryInt(const fs::path& p, const char* sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql, -1, &st, nullptr), SQLITE_OK);
+  const std::int64_t v = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int64(st, 0) : -1;
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return v;
+}
+
+// Version 2 leaves out what the vertices already say: an edge transform equal to the vertices'
+// relative pose is NULL, a model (diagonal) covariance is 6 values. Anything else is stored in
+// full, and every case reads back bit for bit; version 1 files still load, to the same map.
+TEST_F(MapStoreTest, CompactEdgesRoundTripBitExactAndVersion1FilesStillLoad) {
+  const fs::path p = dir_ / "compact.sqlite";
+  saveMap(sampleMap(), p);
+  const auto edges = static_cast<std::int64_t>(sampleMap().graph.edges().size());
+  EXPECT_EQ(queryInt(p, "SELECT count(*) FROM edges WHERE T_from_to IS NULL"), edges);
+  EXPECT_EQ(queryInt(p, "SELECT count(*) FROM edges WHERE length(covariance) = 48"), edges);
+
+  // Edge 4 -> 5 after an (imagined) optimisation: its transform is no longer the vertices'
+  // relative pose and its covariance is full.
+  TeachMap edited;
+  edited.metadata = sampleMap().metadata;
+  edited.submaps = sampleMap().submaps;
+  for (const Vertex& v : sampleMap().graph.vertices()) edited.graph.addVertex(v);
+  for (Edge e : sampleMap().graph.edges()) {
+    if (e.to == 5) {
+      e.T_from_to = e.T_from_to * SE3::fromXyYaw(1e-9, 0.0, 0.0);
+      e.covariance(0, 1) = e.covariance(1, 0) = 1e-7;
+    }
+    edited.graph.addEdge(e);
+  }
+  const fs::path q = dir_ / "edited.sqlite";
+  saveMap(edited, q);
+  EXPECT_EQ(queryInt(q, "SELECT count(*) FROM edges WHERE T_from_to IS NULL"), edges - 1);
+  EXPECT_EQ(queryInt(q, "SELECT length(T_from_to) FROM edges WHERE to_id = 5"), 96);
+  EXPECT_EQ(queryInt(q, "SELECT length(covariance) FROM edges WHERE to_id = 5"), 168);
+  expectBitExact(edited, loadMap(q));
+
+  const fs::path old = dir_ / "version1.sqlite";
+  saveMap(edited, old);
+  rewriteAsVersion1(old, edited);
+  EXPECT_EQ(queryInt(old, "SELECT count(*) FROM edges WHERE T_from_to IS NULL"), 0);
+  expectBitExact(edited, loadMap(old));
+  EXPECT_EQ(inspectMap(old).format_version, 1);
+  EXPECT_EQ(inspectMap(q).format_version, 2);
+
+  // What only version 2 may hold is corruption in a version 1 file.
+  const fs::path bad = dir_ / "bad.sqlite";
+  saveMap(sampleMap(), bad);
+  execSql(bad, "PRAGMA user_version = 1");
+  EXPECT_EQ(errorOf(bad), bad.string() + ": corrupt map: an edge transform is missing");
+  execSql(bad, "UPDATE edges SET T_from_to = (SELECT T_world_vertex FROM vertices WHERE id = 0)");
+  EXPECT_EQ(errorOf(bad), bad.string() + ": corrupt map: an edge covariance has the wrong size");
+}
+
 TEST_F(MapStoreTest, IncrementalWritesEqualAWholeSave) {
   const fs::path p = dir_ / "map.sqlite";
   {
@@ -219,9 +312,9 @@ TEST_F(MapStoreTest, CorruptOrForeignFilesGiveAnErrorNamingTheFile) {
 
   const fs::path newer = dir_ / "newer.sqlite";
   saveMap(sampleMap(), newer);
-  execSql(newer, "PRAGMA user_version = 2");
+  execSql(newer, "PRAGMA user_version = 3");
   EXPECT_EQ(errorOf(newer),
-            newer.string() + ": map format version 2 is not supported by this build (it reads version 1)");
+            newer.string() + ": map format version 3 is not supported by this build (it reads versions 1 to 2)");
 
   const fs::path flipped = dir_ / "flipped.sqlite";
   saveMap(sampleMap(), flipped);
@@ -308,6 +401,29 @@ TEST_F(MapStoreTest, MapSizeOfADenseTeachIsAtMostFiveMegabytesPerKilometre) {
   }
   const MapFileInfo info = saveAndInspect(b.map(), dir_ / "dense.sqlite");
   EXPECT_NEAR(static_cast<double>(info.submap_points) / static_cast<double>(info.submaps), 1500.0, 5.0);
+  EXPECT_LE(info.bytes_per_km, 5.0e6);
+}
+
+// The vegetation bound with the default submaps (the last three scans): a vertex every 0.3 m and
+// scans of 3000 points scattered over the 75 m radar disc (tall grass returns everywhere), so
+// that three scans fill about 9000 cells; the point cap keeps 2000 per submap.
+TEST_F(MapStoreTest, MapSizeOfAVegetationTeachIsAtMostFiveMegabytesPerKilometre) {
+  Rng rng = makeRng(5, "test/map_store/vegetation");
+  TeachMapBuilder b(TeachMapConfig{}, {"test", "vegetation"});
+  std::vector<Vec3> scan(3000);
+  for (int k = 0; k < 1700; ++k) {  // 510 m
+    OdometryFrame f;
+    f.stamp = Time::fromMillis(250 * k);
+    f.T_world_robot = SE3::fromXyYaw(0.301 * k, 0.0, 0.0);
+    for (auto& p : scan) {
+      const double r = 75.0 * std::sqrt(rng.uniform()), a = rng.uniform(0.0, 2.0 * std::numbers::pi);
+      p = Vec3(r * std::cos(a), r * std::sin(a), 0.0);
+    }
+    f.scan_points_robot = scan;
+    b.add(f);
+  }
+  const MapFileInfo info = saveAndInspect(b.map(), dir_ / "vegetation.sqlite");
+  EXPECT_EQ(info.submap_points, info.submaps * 2000u);  // every submap is capped, the first (one scan) too
   EXPECT_LE(info.bytes_per_km, 5.0e6);
 }
 
