@@ -33,6 +33,12 @@ void PilotConfig::validate() const {
               "must be >= 0 m, got " + num(curvature_preview_m));
   checkConfig(std::isfinite(lateral_offset_m) && std::abs(lateral_offset_m) <= 5.0, "lateral_offset_m",
               "must be in [-5, 5] m, got " + num(lateral_offset_m));
+  checkConfig(std::isfinite(offset_clearance_margin_m) && offset_clearance_margin_m >= 0.0,
+              "offset_clearance_margin_m", "must be >= 0 m, got " + num(offset_clearance_margin_m));
+  checkConfig(std::isfinite(offset_clearance_back_m) && offset_clearance_back_m >= 0.0, "offset_clearance_back_m",
+              "must be >= 0 m, got " + num(offset_clearance_back_m));
+  checkConfig(std::isfinite(offset_clearance_ahead_m) && offset_clearance_ahead_m >= 0.0,
+              "offset_clearance_ahead_m", "must be >= 0 m, got " + num(offset_clearance_ahead_m));
   checkConfig(std::isfinite(wander_m) && wander_m >= 0.0 && wander_m <= 1.0, "wander_m",
               "must be in [0, 1] m, got " + num(wander_m));
   checkPositive(wander_time_s, "wander_time_s", "s");
@@ -99,7 +105,15 @@ VelocityCommand RoutePilot::command(Time t) {
 
   // Pure pursuit towards the offset route point one look-ahead ahead.
   const double s_target = s_ + config_.lookahead_m;
-  const double offset = config_.lateral_offset_m + wander_;
+  double offset = config_.lateral_offset_m + wander_;
+  if (config_.offset_follows_clearance) {
+    const double room = route_.minClearance(s_target - config_.offset_clearance_back_m,
+                                            s_target + config_.offset_clearance_ahead_m) -
+                        config_.offset_clearance_margin_m;
+    const double limit = std::max(room, 0.0);
+    offset = std::clamp(offset, -limit, limit);
+  }
+  target_offset_ = offset;
   const Eigen::Vector2d target = route_.point(s_target) + route_.normal(s_target) * offset;
   const Eigen::Vector2d d = target - p;
   const double c = std::cos(yaw), s = std::sin(yaw);

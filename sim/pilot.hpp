@@ -25,6 +25,20 @@ struct PilotConfig {
   double lookahead_m = 1.5;         ///< Pure-pursuit look-ahead; about 1.5 robot lengths.
   double curvature_preview_m = 3.0; ///< How far ahead tight turns slow the pilot down.
   double lateral_offset_m = 0.0;    ///< Constant offset from the route, left positive.
+  /// Where the route is tight, drive no farther off its line than it allows: the offset (with the
+  /// wander) is cut to at most the least route clearance (worlds::Route::clearance_m, the free
+  /// space beyond the robot's half width at the route point, any direction) minus
+  /// offset_clearance_margin_m, taken from offset_clearance_back_m behind to
+  /// offset_clearance_ahead_m ahead of the pure-pursuit target. Off by default (the offset is
+  /// exact). Back 2.5 m: the look-ahead (1.5 m) plus the Warthog's rear overhang (about 0.8 m
+  /// behind base_link), so the body has cleared a tight spot before the offset comes back. Ahead
+  /// 3 m: the pure-pursuit law closes an offset change over about two look-aheads, so the robot is
+  /// back near the line when its front reaches the spot. Margin 0.1 m: the pursuit's lateral
+  /// tracking error on the field routes' turns (a few cm) and the wander (2-4 cm) with room left.
+  bool offset_follows_clearance = false;
+  double offset_clearance_margin_m = 0.1;
+  double offset_clearance_back_m = 2.5;
+  double offset_clearance_ahead_m = 3.0;
   double wander_m = 0.03;           ///< Standard deviation of the lateral wander (a few cm).
   double wander_time_s = 8.0;       ///< Correlation time of the wander (slow drift).
   double distance_m = 0.0;          ///< Distance along the route to drive; 0 = one full route.
@@ -48,6 +62,8 @@ class RoutePilot : public CommandSource {
   /// Arclength driven along the route so far (m).
   double progress() const { return s_ - s_start_; }
   double wander() const { return wander_; }
+  /// The lateral offset (with the wander) of the last command's pursuit target (m, left positive).
+  double targetOffset() const { return target_offset_; }
 
  private:
   PilotConfig config_;
@@ -65,6 +81,7 @@ class RoutePilot : public CommandSource {
   double s_ = 0.0, s_start_ = 0.0;
   double v_ = 0.0;
   double wander_ = 0.0;
+  double target_offset_ = 0.0;
 };
 
 struct CommandSegment {

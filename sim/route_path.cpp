@@ -10,13 +10,29 @@
 namespace rtr::sim {
 
 RoutePath::RoutePath(const worlds::Route& route, double smoothing_m) : closed_(route.closed) {
-  // Drop repeated points (zero-length segments have no direction).
-  for (const auto& p : route.points) {
-    if (pts_.empty() || (p - pts_.back()).norm() > 1e-6) pts_.push_back(p);
+  // Drop repeated points (zero-length segments have no direction), keeping the smaller clearance.
+  const bool has_clearance = route.clearance_m.size() == route.points.size() && !route.points.empty();
+  for (std::size_t k = 0; k < route.points.size(); ++k) {
+    const auto& p = route.points[k];
+    if (pts_.empty() || (p - pts_.back()).norm() > 1e-6) {
+      pts_.push_back(p);
+      if (has_clearance) clearance_.push_back(route.clearance_m[k]);
+    } else if (has_clearance) {
+      clearance_.back() = std::min(clearance_.back(), route.clearance_m[k]);
+    }
   }
-  if (closed_ && pts_.size() > 1 && (pts_.front() - pts_.back()).norm() <= 1e-6) pts_.pop_back();
+  if (closed_ && pts_.size() > 1 && (pts_.front() - pts_.back()).norm() <= 1e-6) {
+    pts_.pop_back();
+    if (has_clearance) {
+      clearance_.front() = std::min(clearance_.front(), clearance_.back());
+      clearance_.pop_back();
+    }
+  }
   if (pts_.size() < 2) throw ConfigError("route", "a route needs at least two distinct points");
-  if (closed_) pts_.push_back(pts_.front());
+  if (closed_) {
+    pts_.push_back(pts_.front());
+    if (has_clearance) clearance_.push_back(clearance_.front());
+  }
   s_.assign(pts_.size(), 0.0);
   for (std::size_t i = 1; i < pts_.size(); ++i) s_[i] = s_[i - 1] + (pts_[i] - pts_[i - 1]).norm();
   length_ = s_.back();
@@ -107,6 +123,37 @@ double RoutePath::project(const Eigen::Vector2d& p, double s_hint, double back_m
 
 double RoutePath::projectGlobal(const Eigen::Vector2d& p) const {
   return wrap(project(p, 0.5 * length_, 0.5 * length_, 0.5 * length_ - 1e-9));
+}
+
+double RoutePath::clearance(double s) const {
+  if (clearance_.empty()) return std::numeric_limits<double>::infinity();
+  double u;
+  const std::size_t i = segment(s, u);
+  const double a = u / (s_[i + 1] - s_[i]);
+  return (1.0 - a) * clearance_[i] + a * clearance_[i + 1];
+}
+
+double RoutePath::minClearance(double from_s, double to_s) const {
+  if (clearance_.empty()) return std::numeric_limits<double>::infinity();
+  if (!closed_) {
+    from_s = std::clamp(from_s, 0.0, length_);
+    to_s = std::clamp(to_s, 0.0, length_);
+  }
+  double best = std::min(clearance(from_s), clearance(to_s));
+  // The route points inside (from_s, to_s), walked by index from the segment holding from_s.
+  double u;
+  std::size_t i = segment(from_s, u);
+  double s_next = from_s - u + (s_[i + 1] - s_[i]);  // unwrapped arclength of point i + 1
+  const std::size_t segments = pts_.size() - 1;
+  for (std::size_t k = 0; k <= segments && s_next < to_s; ++k) {
+    best = std::min(best, clearance_[i + 1]);
+    if (++i == segments) {
+      if (!closed_) break;
+      i = 0;
+    }
+    s_next += s_[i + 1] - s_[i];
+  }
+  return best;
 }
 
 double RoutePath::lateralOffset(const Eigen::Vector2d& p, double s) const {

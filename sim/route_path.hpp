@@ -32,6 +32,11 @@ class RoutePath {
   double projectGlobal(const Eigen::Vector2d& p) const;
   /// Signed lateral offset of p from the route at arclength s (left positive).
   double lateralOffset(const Eigen::Vector2d& p, double s) const;
+  /// The route's clearance at s (worlds::Route::clearance_m: free space beyond the robot's half
+  /// width, m), linear between route points; +infinity when the route carries none.
+  double clearance(double s) const;
+  /// Least clearance over [from_s, to_s]: every route point inside and both ends.
+  double minClearance(double from_s, double to_s) const;
 
  private:
   /// Segment index and the local parameter for unwrapped s.
@@ -41,6 +46,7 @@ class RoutePath {
   std::vector<Eigen::Vector2d> pts_;   // vertices; closed routes repeat the first at the end
   std::vector<double> s_;              // cumulative arclength at each vertex
   std::vector<double> kappa_;          // smoothed curvature at each vertex
+  std::vector<double> clearance_;      // clearance at each vertex (empty: none given)
   double length_ = 0.0;
   bool closed_ = true;
 };

@@ -20,6 +20,10 @@ void readPilot(const YamlReader& r, PilotConfig& c) {
   r.read("lookahead_m", c.lookahead_m);
   r.read("curvature_preview_m", c.curvature_preview_m);
   r.read("lateral_offset_m", c.lateral_offset_m);
+  r.read("offset_follows_clearance", c.offset_follows_clearance);
+  r.read("offset_clearance_margin_m", c.offset_clearance_margin_m);
+  r.read("offset_clearance_back_m", c.offset_clearance_back_m);
+  r.read("offset_clearance_ahead_m", c.offset_clearance_ahead_m);
   r.read("wander_m", c.wander_m);
   r.read("wander_time_s", c.wander_time_s);
   r.read("distance_m", c.distance_m);

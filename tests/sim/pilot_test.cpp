@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "autonomy/common/config_error.hpp"
@@ -33,8 +34,10 @@ struct Drive {
   std::vector<double> lateral;  // lateral offset from the route at each truth sample
 };
 
-Drive drive(const PilotConfig& pilot_config, std::uint64_t seed, double corner_radius = 1.0) {
-  const worlds::Route route = roundedRectangle(20.0, 10.0, corner_radius);
+Drive drive(const PilotConfig& pilot_config, std::uint64_t seed, double corner_radius = 1.0,
+            const std::function<void(worlds::Route&)>& edit_route = {}) {
+  worlds::Route route = roundedRectangle(20.0, 10.0, corner_radius);
+  if (edit_route) edit_route(route);
   const RoutePath path(route);
   KinematicPlant plant(KinematicPlantConfig{}, SE3::fromXyYaw(2.0, 0.0, 0.0));
   SimulatorConfig config;
@@ -105,6 +108,42 @@ TEST(RoutePilot, KeepsTheRequestedLateralOffset) {
   std::size_t n = 0;
   for (std::size_t i = 1000; i < d.lateral.size(); ++i, ++n) sum += d.lateral[i];
   EXPECT_NEAR(sum / n, 0.5, 0.06);
+}
+
+// A tight passage: the route's clearance is 0.2 m on the top edge between x = 8 and x = 12 (1 m
+// elsewhere). With offset_follows_clearance the pilot drives at most 0.2 - 0.1 (margin) = 0.1 m off
+// the line through it and 0.5 m elsewhere; without, it keeps 0.5 m through the passage.
+TEST(RoutePilot, TapersTheOffsetWhereTheRouteIsTight) {
+  auto tighten = [](worlds::Route& r) {
+    for (std::size_t k = 0; k < r.points.size(); ++k) {
+      const Eigen::Vector2d& p = r.points[k];
+      if (std::abs(p.y() - 10.0) < 1e-9 && p.x() >= 8.0 && p.x() <= 12.0) r.clearance_m[k] = 0.2;
+    }
+  };
+  PilotConfig c;
+  c.wander_m = 0.02;
+  c.lateral_offset_m = 0.5;
+  c.distance_m = 50.0;
+  c.offset_follows_clearance = true;
+  const auto offsets = [&](const Drive& d, bool in_passage) {
+    std::vector<double> out;
+    for (std::size_t i = 1000; i < d.log.truth.size(); ++i) {
+      const Eigen::Vector2d p = d.log.truth[i].T_world_robot.translation().head<2>();
+      const bool inside = p.y() > 9.0 && p.x() >= 8.0 && p.x() <= 12.0;
+      const bool clear = p.y() < 8.0 && p.x() > 5.0 && p.x() < 15.0;  // bottom edge, far from it
+      if (in_passage ? inside : clear) out.push_back(d.lateral[i]);
+    }
+    return out;
+  };
+  const Drive tapered = drive(c, 3, 3.0, tighten);
+  const auto through = offsets(tapered, true), elsewhere = offsets(tapered, false);
+  ASSERT_GT(through.size(), 300u);  // 4 m at 1 m/s, truth at 100 Hz
+  ASSERT_GT(elsewhere.size(), 300u);
+  for (double e : through) EXPECT_LT(std::abs(e), 0.1 + 0.05);
+  for (double e : elsewhere) EXPECT_NEAR(e, 0.5, 0.1);
+  c.offset_follows_clearance = false;
+  const Drive exact = drive(c, 3, 3.0, tighten);
+  for (double e : offsets(exact, true)) EXPECT_NEAR(e, 0.5, 0.1);
 }
 
 TEST(RoutePilot, WandersByAFewCentimetresAndIsSeeded) {

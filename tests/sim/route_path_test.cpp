@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "autonomy/common/random.hpp"
@@ -121,6 +122,28 @@ TEST(RoutePath, GlobalProjectionAndOpenRoutes) {
   const Eigen::Vector2d beyond =
       route.points[n - 1] + 0.5 * (route.points[n - 1] - route.points[n - 2]).normalized();
   EXPECT_NEAR(open.project(beyond, end - 0.5, 1.0, 3.0), end, 1e-9);
+}
+
+// Clearance: linear between route points, the least over a window equals brute-force sampling
+// (also across the closing point of a loop), and a route without clearance has no limit.
+TEST(RoutePath, ClearanceInterpolatesAndItsWindowMinimumMatchesSampling) {
+  worlds::Route route = wavyLoop(20.0, 2.0, 400);
+  for (std::size_t k = 0; k < route.clearance_m.size(); ++k) route.clearance_m[k] = 0.5 + 0.4 * std::sin(0.37 * k);
+  const RoutePath path(route);
+  EXPECT_NEAR(path.clearance(0.0), route.clearance_m[0], 1e-12);
+  const double s1 = (route.points[1] - route.points[0]).norm();
+  EXPECT_NEAR(path.clearance(0.5 * s1), 0.5 * (route.clearance_m[0] + route.clearance_m[1]), 1e-9);
+  Rng rng = makeRng(5, "test/route_path/clearance");
+  for (int trial = 0; trial < 200; ++trial) {
+    const double from = rng.uniform(-path.length(), 2.0 * path.length());
+    const double to = from + rng.uniform(0.0, 6.0);
+    double sampled = std::numeric_limits<double>::infinity();
+    for (double s = from; s <= to; s += 1e-3) sampled = std::min(sampled, path.clearance(s));
+    sampled = std::min(sampled, path.clearance(to));
+    EXPECT_NEAR(path.minClearance(from, to), sampled, 1e-3) << from << " " << to;
+  }
+  route.clearance_m.clear();
+  EXPECT_TRUE(std::isinf(RoutePath(route).minClearance(0.0, 5.0)));
 }
 
 }  // namespace
