@@ -4,7 +4,13 @@
 //   loc_lateral = est_lateral_m - gt_lateral(t)
 // the lateral error the stack believed minus the true one at the scan's time, the true one
 // computed as `rtr run` does (the repeat's true base_link position, interpolated in
-// repeat_<k>/truth.csv, against the teach's true path in teach/truth.csv). It is what the
+// repeat_<k>/truth.csv, against the teach's true path in teach/truth.csv), with two exceptions
+// where a lateral error does not exist: the teach path drops truth samples within 5 cm of the
+// previous one kept (the robot at rest at the end of the teach: millimetre segments whose
+// direction is noise), and scans whose closest point of the teach path is one of its two ends
+// are left out (a repeat that runs past where the teach stopped; on a loop the distance to the
+// end point is along the path, not across it). Both once turned the last scans of the Grassy
+// Loop's right-offset repeats into 0.4-0.9 m "errors". It is what the
 // controller acts on wrongly: with the Navigator driving, ground-truth error = -loc_lateral once
 // the stack believes it is on the path. Also reported, for reference only: the world-frame error
 // of the estimate (x_m, y_m of estimate.csv against the truth, across the true heading), which
@@ -22,12 +28,16 @@
 #include <sstream>
 
 #include "sim/scenario.hpp"
+#include "autonomy/mapping/teach_path.hpp"
 #include "sim/scoring.hpp"
 #include "tools/cli/command.hpp"
 
 namespace rtr::cli {
 namespace {
 namespace fs = std::filesystem;
+
+constexpr double kMinTeachSpacingM = 0.05;  // half a 10 Hz truth step at 1 m/s
+constexpr double kEndToleranceM = 1e-6;     // a foot this close to an end is clamped to it
 
 /// A CSV file with a header: the columns asked for, one vector per column, as text.
 std::vector<std::vector<std::string>> readColumns(const fs::path& file, const std::vector<std::string>& names) {
@@ -106,8 +116,11 @@ class LocalizationScoreCommand : public Command {
     const sim::Scenario sc = sim::loadScenario(dir / "scenario.yaml");
     const Truth teach = readTruth(dir / "teach" / "truth.csv");
     std::vector<Vec2> line;
-    for (std::size_t i = 0; i < teach.t.size(); ++i) line.emplace_back(teach.x[i], teach.y[i]);
-    const sim::LateralReference reference({line});
+    for (std::size_t i = 0; i < teach.t.size(); ++i) {
+      const Vec2 p(teach.x[i], teach.y[i]);
+      if (line.empty() || (p - line.back()).norm() >= kMinTeachSpacingM) line.push_back(p);
+    }
+    const mapping::TeachPath reference(line);
 
     nlohmann::json repeats = nlohmann::json::array();
     Stats all_loc, all_world;
@@ -123,14 +136,18 @@ class LocalizationScoreCommand : public Command {
         const std::vector<double> t = numbers(est[0]), x = numbers(est[1]), y = numbers(est[2]),
                                   lat = numbers(est[3]);
         Stats loc, world;
-        int scans = 0;
+        int scans = 0, beyond_ends = 0;
         for (std::size_t j = 0; j < t.size(); ++j) {
           ++scans;
           if (est[4][j] != "localized" || t[j] > truth.t.back()) continue;
           const Vec3 p = truth.at(t[j]);
-          const auto gt = reference.lateralError(p.head<2>());
-          if (!gt) continue;
-          loc.e.push_back(lat[j] - *gt);
+          const mapping::PathProjection gt = reference.project(p.head<2>());
+          if (gt.segment < 0) continue;
+          if (gt.along_m <= kEndToleranceM || gt.along_m >= reference.lengthM() - kEndToleranceM) {
+            ++beyond_ends;
+            continue;
+          }
+          loc.e.push_back(lat[j] - gt.lateral_m);
           const Vec2 d(x[j] - p.x(), y[j] - p.y());
           world.e.push_back(-std::sin(p.z()) * d.x() + std::cos(p.z()) * d.y());
         }
@@ -142,6 +159,7 @@ class LocalizationScoreCommand : public Command {
                            {"driver", pilot ? "pilot" : "navigator"},
                            {"pilot_lateral_offset_m", pilot ? nlohmann::json(phase.pilot.lateral_offset_m) : nlohmann::json(nullptr)},
                            {"scans", scans},
+                           {"beyond_path_ends", beyond_ends},
                            {"loc_lateral", loc.json()},
                            {"world_lateral", world.json()}});
       }
@@ -162,8 +180,9 @@ class LocalizationScoreCommand : public Command {
       return std::string(buf);
     };
     std::printf("### localization error of %s\n\n", sc.name.c_str());
-    std::printf("Believed minus true lateral error, RMSE / max (mean) in m, over localized scans; world-frame\n"
-                "error for reference (includes the teach odometry's drift).\n\n");
+    std::printf("Believed minus true lateral error, RMSE / max (mean) in m, over localized scans beside the\n"
+                "teach path (not beyond its ends); world-frame error for reference (includes the teach\n"
+                "odometry's drift).\n\n");
     std::printf("| Repeat | Driver | Offset (m) | Localization lateral | World-frame lateral | Scans |\n");
     std::printf("|---|---|---|---|---|---|\n");
     for (const auto& r : repeats) {
