@@ -14,7 +14,7 @@ expect() { # name expected_code expected_stderr command...
 }
 d=tests/data/scenarios
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-known="accel_mps2, curvature_preview_m, distance_m, lateral_offset_m, lookahead_m, max_yaw_rate_radps, min_speed_mps, speed_mps, stall_time_s, wander_m, wander_time_s"
+known="accel_mps2, curvature_preview_m, distance_m, lateral_offset_m, lookahead_m, max_yaw_rate_radps, min_speed_mps, offset_clearance_ahead_m, offset_clearance_back_m, offset_clearance_margin_m, offset_follows_clearance, speed_mps, stall_time_s, wander_m, wander_time_s"
 expect "unknown key" 1 "rtr: error: $d/bad_unknown_key.yaml:6:7: phases[0].pilot.sped_mps: unknown key (known here: $known)" \
   "$rtr" dataset $d/bad_unknown_key.yaml -o "$tmp/a"
 expect "missing world file" 1 "rtr: error: $d/bad_missing_world.yaml:2:1: world: world file not found: scenarios/worlds/no_such_world.yaml" \

@@ -86,7 +86,9 @@ TEST_F(ScenarioFiles, UnknownKeyIsReportedWithItsLocation) {
   EXPECT_EQ(errorOf(f), f.string() +
                             ":6:7: phases[0].pilot.sped_mps: unknown key (known here: accel_mps2, "
                             "curvature_preview_m, distance_m, lateral_offset_m, lookahead_m, "
-                            "max_yaw_rate_radps, min_speed_mps, speed_mps, stall_time_s, wander_m, wander_time_s)");
+                            "max_yaw_rate_radps, min_speed_mps, offset_clearance_ahead_m, offset_clearance_back_m, "
+                            "offset_clearance_margin_m, offset_follows_clearance, speed_mps, stall_time_s, wander_m, "
+                            "wander_time_s)");
 }
 
 TEST_F(ScenarioFiles, MissingWorldFileIsReported) {
