@@ -1,6 +1,7 @@
 #include "sim/simulator.hpp"
 
 #include <cmath>
+#include <deque>
 #include <queue>
 #include <variant>
 
@@ -171,10 +172,8 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     }
     const PlantState s = plant.state();
     truth_.push(TruthSample{t, s.T_world_robot, s.twist_robot});
-    for (const auto& w : im.open_windows) w->append(truth_.latest());
-    while (!im.open_windows.empty() && im.open_windows.front()->complete()) {
-      im.open_windows.pop_front();
-    }
+    // append() tells when a window has its last sample: it then leaves the list.
+    std::erase_if(im.open_windows, [&](const auto& w) { return w->append(truth_.latest()); });
     const Vec3 p = s.T_world_robot.translation();
     result.distance_m += (p - last_position).norm();
     last_position = p;

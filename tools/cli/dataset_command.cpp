@@ -9,6 +9,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "sim/cpu_clock.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sensor_suite.hpp"
 #include "tools/cli/command.hpp"
@@ -19,12 +20,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void onSignal(int) { g_stop.store(true); }
-
-double processCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 std::string formatDuration(double s) {
   char buf[32];
@@ -53,7 +48,7 @@ class DatasetCommand : public Command {
     const sim::Scenario scenario = sim::loadScenario(scenario_);
     sim::TeachRig rig = sim::buildTeachRig(scenario);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    const double setup_cpu_s = processCpuSeconds();
+    const double setup_cpu_s = sim::processCpuSeconds();
 
     const sim::Phase& teach = scenario.teach();
     double goal_m = teach.pilot.distance_m > 0.0 ? teach.pilot.distance_m : rig.world->route.length();
@@ -111,7 +106,7 @@ class DatasetCommand : public Command {
       j["run_real_time_factor"] = summary.real_time_factor;
       // CPU time of the process (all threads; the setup's share separately): unlike wall time it
       // does not grow when other processes share the cores.
-      j["cpu_time_s"] = processCpuSeconds();
+      j["cpu_time_s"] = sim::processCpuSeconds();
       j["setup_cpu_time_s"] = setup_cpu_s;
       std::cout << j.dump() << "\n";
     } else {
