@@ -4,6 +4,12 @@
 // about 0.5 ms of CPU a scan (thread start-up, fresh stacks, fresh scratch buffers), a tenth of
 // the model's own work. Which thread runs which index depends on timing, so callers keep results
 // per index (the radar's output does not depend on it).
+//
+// Waiting threads (workers between runs, the caller at the end of a run) first spin for up to
+// kSpin before they sleep on a condition variable: waking a sleeping thread takes tens of
+// microseconds on a virtual machine, and a scan has two runs back to back.
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -29,19 +35,23 @@ class WorkerPool {
   /// One run at a time (not reentrant); body must not throw.
   double run(int n, int chunk, const std::function<void(int, int)>& body);
 
+  /// Longest spin of a waiting thread before it sleeps.
+  static constexpr std::chrono::microseconds kSpin{200};
+
  private:
   void work(int worker);
   void loop(int worker);
 
   std::vector<std::thread> threads_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // with the condition variables, for threads that sleep
   std::condition_variable start_, done_;
+  // Written by run() before it publishes a new generation_, read by the workers after it.
   const std::function<void(int, int)>* body_ = nullptr;
   int n_ = 0, chunk_ = 1;
-  int next_ = 0;  // next index to hand out (under mutex_: a chunk is a few microseconds of work)
-  std::uint64_t generation_ = 0;
-  int running_ = 0;
-  bool stop_ = false;
+  std::atomic<int> next_{0};  // next index to hand out
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> running_{0};  // workers (not the caller) still in this run
+  std::atomic<bool> stop_{false};
   std::vector<double> cpu_s_;
 };
 
