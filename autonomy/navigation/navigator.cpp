@@ -41,9 +41,15 @@ void NavigatorConfig::validate() const {
 }
 
 Navigator::Navigator(const NavigatorConfig& config)
-    : config_((config.validate(), config)), extractor_(config.extraction) {}
+    : config_((config.validate(), config)), extractor_(config.extraction) {
+  if (config_.background_localization) localization_worker_ = std::make_unique<SerialWorker>();
+}
 
-Navigator::~Navigator() = default;
+Navigator::~Navigator() { finishLocalizations(); }
+
+void Navigator::finishLocalizations() {
+  if (localization_worker_) localization_worker_->drain();
+}
 
 void Navigator::startTeach(const std::filesystem::path& map_path) {
   stop();
@@ -107,6 +113,9 @@ void Navigator::resumeRepeat() {
   // Restart the localizer at the vertex closest to the current estimate: the latest localization
   // (it kept running while the robot was driven back) chained with the odometry since.
   applyReadyLocalizations(last_message_);
+  // Later scans' localizations started before this reset, as they would have run inside
+  // onRadar() without the background thread: they finish first, and are applied when ready.
+  finishLocalizations();
   const SE3 T_teach_robot = estimatedPose(last_message_);
   const auto& vertices = repeat_map_->graph.vertices();
   mapping::VertexId best = 0;
@@ -127,6 +136,7 @@ void Navigator::resumeRepeat() {
 
 void Navigator::stop() {
   if (status_.state == NavigatorState::kTeach) finishTeach();
+  finishLocalizations();
   localizer_.reset();
   repeat_map_.reset();
   odometry_.reset();
@@ -201,28 +211,41 @@ void Navigator::onRadar(const RadarScan& scan) {
   }
 
   // Repeat (and halted: keep localizing so the estimate stays current for the pilot's return).
-  const std::vector<Vec3> xyz = robotFramePoints(points, scan.stamp);
   localization::LocalizationInput input;
   input.stamp = scan.stamp;
   input.T_odom_robot = odo.T_world_robot;
-  input.points_robot = xyz;
-  const localization::LocalizationResult loc = localizer_->localize(input);
-  if (loc.status != localization::LocalizationResult::Status::kLocalized) {
-    ++status_.localization_failures;
-  }
   const Time delivered =
       scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
-  pending_.push_back({delivered + config_.localization_latency, loc, odo.T_world_robot});
+  // The job owns the points (the input only views them).
+  auto localize = [localizer = localizer_.get(), input,
+                   xyz = robotFramePoints(points, scan.stamp)]() mutable {
+    input.points_robot = xyz;
+    return localizer->localize(input);
+  };
+  std::future<localization::LocalizationResult> result;
+  if (localization_worker_) {
+    result = localization_worker_->submit(std::move(localize));
+  } else {
+    std::promise<localization::LocalizationResult> done;
+    done.set_value(localize());
+    result = done.get_future();
+  }
+  pending_.push_back({delivered + config_.localization_latency, std::move(result),
+                      odo.T_world_robot});
 }
 
 void Navigator::applyReadyLocalizations(Time t) {
   while (!pending_.empty() && pending_.front().ready <= t) {
-    const PendingLocalization& p = pending_.front();
-    status_.last_localization = p.result;
+    PendingLocalization& p = pending_.front();
+    const localization::LocalizationResult result = p.result.get();
+    if (result.status != localization::LocalizationResult::Status::kLocalized) {
+      ++status_.localization_failures;
+    }
+    status_.last_localization = result;
     // The prior-only estimate of a poor match is still the best one (the odometry chained).
-    T_teach_robot_loc_ = p.result.T_world_robot;
+    T_teach_robot_loc_ = result.T_world_robot;
     T_odom_robot_loc_ = p.T_odom_robot;
-    if (p.result.status == localization::LocalizationResult::Status::kLost &&
+    if (result.status == localization::LocalizationResult::Status::kLost &&
         status_.state == NavigatorState::kRepeat) {
       halt(HaltReason::kLocalizationLost);
     }

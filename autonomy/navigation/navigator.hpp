@@ -29,6 +29,7 @@
 // Map-file errors throw mapping::MapStoreError from startTeach/startRepeat (not per message).
 #include <deque>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,6 +38,7 @@
 #include "autonomy/control/path_tracking_mpc.hpp"
 #include "autonomy/control/teach_path.hpp"
 #include "autonomy/localization/localizer.hpp"
+#include "autonomy/navigation/serial_worker.hpp"
 #include "autonomy/mapping/map_store.hpp"
 #include "autonomy/mapping/teach_map_builder.hpp"
 #include "autonomy/odometry/radar_gyro_odometry.hpp"
@@ -58,6 +60,10 @@ struct NavigatorConfig {
   /// odometry and localization ICP): 100 ms, a conservative bound for the published stack's
   /// per-scan processing on a laptop CPU at 4 Hz (the scan period is 250 ms).
   Time localization_latency = Time::fromMillis(100);
+  /// Runs each repeat scan's localization on a background thread while the caller goes on (the
+  /// result is used only once localization_latency has passed, so the results are the same
+  /// either way; false runs it inside onRadar()).
+  bool background_localization = true;
   /// The repeat ends when the robot's projection is this close to the path end (m).
   double goal_tolerance_m = 0.15;
   /// Name recorded in the map's metadata.
@@ -92,7 +98,7 @@ struct NavigatorStatus {
   int scans = 0;                ///< Radar scans received (all states).
   int gyro_samples = 0;
   int odometry_failures = 0;    ///< Scans the odometry rejected.
-  int localization_failures = 0;///< Scans not localized (poor match or lost).
+  int localization_failures = 0;///< Scans not localized (poor match or lost), counted when used.
   int mpc_solves = 0;
   int mpc_failures = 0;         ///< Solves whose command was not used.
   int halts = 0;                ///< Transitions into kHalted.
@@ -145,12 +151,14 @@ class Navigator {
  private:
   struct PendingLocalization {
     Time ready;
-    localization::LocalizationResult result;
+    std::future<localization::LocalizationResult> result;  // computed, or being computed
     SE3 T_odom_robot;  // odometry pose at the localized scan's stamp
   };
   /// The points of a scan in the robot frame at `stamp`, motion-compensated with the odometry.
   std::vector<Vec3> robotFramePoints(const PointCloud& radar_points, Time stamp) const;
   void applyReadyLocalizations(Time t);
+  /// Waits until no localization is running (before the localizer is reset or destroyed).
+  void finishLocalizations();
   void halt(HaltReason reason);
 
   NavigatorConfig config_;
@@ -173,6 +181,8 @@ class Navigator {
   PointCloud last_points_;
   Time last_message_;  // stamp of the latest gyro sample or radar scan
   NavigatorStatus status_;
+  // Last: destroyed first, so no localization still runs when the localizer and map go.
+  std::unique_ptr<SerialWorker> localization_worker_;
 };
 
 }  // namespace rtr::navigation

@@ -105,7 +105,7 @@ class RunCommand : public Command {
       // CPU per simulated second of the repeats, by stage (metrics.json timing.cpu_breakdown_s).
       const double k = 1e3 / all.sim_time_s;
       const sim::CpuBreakdown& c = all.cpu;
-      std::printf("repeat CPU per simulated second: %.0f ms (radar workers %.0f, scans %.0f, "
+      std::printf("repeat CPU per simulated second: %.0f ms (other threads %.0f, scans %.0f, "
                   "gyro %.0f, commands %.0f, physics %.0f, other %.0f)\n",
                   k * c.total(), k * c.worker_threads_s, k * c.navigator_scans_s,
                   k * c.navigator_gyro_s, k * c.command_s, k * c.physics_s, k * c.other_s);

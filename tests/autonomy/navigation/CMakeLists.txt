@@ -1,3 +1,3 @@
 rtr_add_test(autonomy_navigation_test
-  SOURCES navigator_test.cpp
+  SOURCES navigator_test.cpp serial_worker_test.cpp
   DEPS rtr_autonomy rtr_tools_eval)

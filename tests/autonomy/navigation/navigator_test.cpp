@@ -186,9 +186,12 @@ struct Repeat {
   double distance_m = 0.0;
 };
 
-Repeat repeat(const SE3& T_start, double duration_s, std::uint64_t seed) {
+Repeat repeat(const SE3& T_start, double duration_s, std::uint64_t seed,
+              bool background_localization = true) {
   Repeat r;
-  Navigator nav(robotConfig());
+  NavigatorConfig cfg = robotConfig();
+  cfg.background_localization = background_localization;
+  Navigator nav(cfg);
   nav.startRepeat(teach().map_path);
   EXPECT_EQ(nav.state(), NavigatorState::kRepeat);
   Plant plant(T_start, kRepeatLagS);
@@ -346,6 +349,22 @@ TEST(Navigator, SameInputsGiveIdenticalCommands) {
     moving += a.commands[i].v_mps != 0.0;
   }
   EXPECT_GT(moving, 50);
+}
+
+// The localization on a background thread is used only once its latency has passed: the commands
+// are those of the localization run inside onRadar(), bit for bit.
+TEST(Navigator, BackgroundLocalizationGivesTheSameCommands) {
+  const Repeat a = repeat(kStart, 8.0, 4, true), b = repeat(kStart, 8.0, 4, false);
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  int moving = 0;
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    ASSERT_EQ(a.commands[i].v_mps, b.commands[i].v_mps) << i;
+    ASSERT_EQ(a.commands[i].w_radps, b.commands[i].w_radps) << i;
+    moving += a.commands[i].v_mps != 0.0;
+  }
+  EXPECT_GT(moving, 50);
+  EXPECT_EQ(a.status.localization_failures, b.status.localization_failures);
+  EXPECT_EQ(a.status.scans, b.status.scans);
 }
 
 TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
