@@ -24,10 +24,12 @@ if(RTR_SANITIZE)
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(rtr_build_options INTERFACE -fsanitize=address,undefined)
 endif()
-# The build type of tools/test --sanitize (build-asan/): -O1 keeps the instrumented code quick to
-# compile and still fast enough for the scenario tests; -g1 gives file:line in the reports (no
-# variable info, which the reports do not use) at a fraction of the compile time and disk of -g.
-set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
+# The build type of tools/test --sanitize (build-asan/): -O2, because at -O1 GCC leaves Eigen's
+# small functions (coeff(), derived(), evaluators) as calls, each instrumented: the localization
+# tests ran about 300 times slower than in the release build (1.7 s -> 523 s, on a loaded
+# machine). -g1 gives file:line in the reports (no variable info, which the reports do not use)
+# at a fraction of the compile time and disk of -g.
+set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
 # libFuzzer (fuzz/): every project library gets coverage instrumentation and the sanitizers; the
 # fuzz executables add -fsanitize=fuzzer (the fuzzing engine and its main) at link time.
 if(RTR_FUZZ)

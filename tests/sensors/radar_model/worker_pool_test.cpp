@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -11,6 +13,12 @@
 
 namespace rtr::sensors {
 namespace {
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 TEST(WorkerPool, EveryIndexRunsOnceInEveryRun) {
   for (const int threads : {1, 2, 4}) {
@@ -49,14 +57,14 @@ TEST(WorkerPool, RunsAfterTheWorkersFellAsleepStillStart) {
 TEST(WorkerPool, ReportsTheCpuTimeOfTheWork) {
   WorkerPool pool(2);
   const double cpu = pool.run(8, 1, [](int, int) {
-    // About 5 ms of CPU per index.
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+    // 5 ms of this thread's CPU per index (CPU time, not wall time: the machine may be busy).
+    const double end = threadCpuSeconds() + 0.005;
     volatile double x = 0.0;
-    while (std::chrono::steady_clock::now() < end) x = x + 1.0;
+    while (threadCpuSeconds() < end) x = x + 1.0;
   });
-  // 40 ms of busy work; the machine may preempt, so only a lower bound and a loose upper one.
-  EXPECT_GT(cpu, 0.02);
-  EXPECT_LT(cpu, 2.0);
+  // 40 ms of work in all, plus the pool's own little (the spin of an idle thread included).
+  EXPECT_GE(cpu, 0.040);
+  EXPECT_LT(cpu, 0.5);
 }
 
 }  // namespace
