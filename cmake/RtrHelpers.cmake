@@ -29,7 +29,12 @@ endif()
 # tests ran about 300 times slower than in the release build (1.7 s -> 523 s, on a loaded
 # machine). -g1 gives file:line in the reports (no variable info, which the reports do not use)
 # at a fraction of the compile time and disk of -g.
-set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
+# project() has already created the entry, empty, for a fresh build tree of this type (which
+# would build without optimisation): fill it unless the user gave flags.
+if(NOT CMAKE_CXX_FLAGS_SANITIZE)
+  set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type"
+      FORCE)
+endif()
 # libFuzzer (fuzz/): every project library gets coverage instrumentation and the sanitizers; the
 # fuzz executables add -fsanitize=fuzzer (the fuzzing engine and its main) at link time.
 if(RTR_FUZZ)

@@ -135,6 +135,31 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     if (!im.pool) return;
     while (auto r = im.pool->takeNext(wait_all)) notifyRadar(std::move(*r));
   };
+  // Deliveries due by t, in (time, production) order. A scan still being rendered holds back
+  // itself and every message after it (the order never changes) unless `wait`: the physics then
+  // runs on while the render finishes. The consumers' state is observed only by the commands, so
+  // everything due is delivered (waiting for the render) before each control tick and at the
+  // end: the consumers see the same calls in the same order as with immediate delivery.
+  auto deliverDue = [&](bool wait) {
+    while (!im.deliveries.empty() && im.deliveries.top().at <= t) {
+      const Delivery& d = im.deliveries.top();
+      if (const auto* index = std::get_if<std::int64_t>(&d.message)) {
+        if (im.radar_for_delivery.count(*index) == 0) {
+          collect(false);
+          if (im.radar_for_delivery.count(*index) == 0 && !wait) return;
+          while (im.radar_for_delivery.count(*index) == 0) notifyRadar(*im.pool->takeNext(true));
+        }
+        auto it = im.radar_for_delivery.find(*index);
+        for (SensorConsumer* c : consumers_) c->onRadar(it->second);
+        im.radar_for_delivery.erase(it);
+      } else if (const auto* g = std::get_if<GyroSample>(&d.message)) {
+        for (SensorConsumer* c : consumers_) c->onGyro(*g);
+      } else {
+        for (SensorConsumer* c : consumers_) c->onGps(std::get<GpsFix>(d.message));
+      }
+      im.deliveries.pop();
+    }
+  };
 
   for (;;) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
@@ -143,6 +168,7 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     }
     // Commands: asked at the control tick, applied after the command latency.
     if (source_ != nullptr) {
+      if (next_control <= t) deliverDue(true);
       while (next_control <= t) {
         VelocityCommand cmd = source_->command(t);
         cmd.stamp = t;
@@ -226,21 +252,7 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
       collect(false);
     }
 
-    // Deliveries due by now, in (time, production) order.
-    while (!im.deliveries.empty() && im.deliveries.top().at <= t) {
-      const Delivery d = im.deliveries.top();
-      im.deliveries.pop();
-      if (const auto* index = std::get_if<std::int64_t>(&d.message)) {
-        while (im.radar_for_delivery.count(*index) == 0) notifyRadar(*im.pool->takeNext(true));
-        auto it = im.radar_for_delivery.find(*index);
-        for (SensorConsumer* c : consumers_) c->onRadar(it->second);
-        im.radar_for_delivery.erase(it);
-      } else if (const auto* g = std::get_if<GyroSample>(&d.message)) {
-        for (SensorConsumer* c : consumers_) c->onGyro(*g);
-      } else {
-        for (SensorConsumer* c : consumers_) c->onGps(std::get<GpsFix>(d.message));
-      }
-    }
+    deliverDue(false);
 
     truth_.trimBefore(t - keep);
     if (progress_ && t >= next_progress) {
@@ -249,6 +261,7 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     }
   }
 
+  deliverDue(true);
   // Scans whose last azimuth was not simulated are dropped; those already complete are finished
   // and recorded, not delivered.
   for (const auto& w : im.open_windows) w->abandon();

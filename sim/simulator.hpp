@@ -14,7 +14,11 @@
 // Messages reach the SensorConsumers at (production time + latency) of their stream, where the
 // production time of a radar scan is its last azimuth's time (a scan is published when complete) and
 // of a gyro sample or GPS fix its stamp; ties go in production order. Deliveries happen at the first
-// tick at or after their time, in that order, so a run is deterministic whatever the thread count.
+// tick at or after their time, in that order, except that a scan still being rendered by a worker
+// (and every message after it) may be held back while the physics runs on, at the latest until the
+// next control tick: the command source, the only one who sees the consumers' state, is asked
+// after every message due by then, so the consumers see the same calls in the same order and a
+// run is deterministic whatever the thread count.
 // SimObservers see every message as soon as it exists (radar scans in scan order).
 #include <atomic>
 #include <functional>

@@ -1,8 +1,10 @@
 #pragma once
 // Small stand-ins implementing the simulator's sensor interfaces, for scheduler tests that must not
 // depend on the real sensor models.
+#include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
 #include <vector>
 
 #include "autonomy/common/random.hpp"
@@ -31,6 +33,7 @@ class FakeRadar : public RadarSensor {
       for (int b = 0; b < bins_; ++b) s.row(k)[b] = static_cast<std::uint8_t>(rng.below(256));
     }
     s.stamp = s.azimuth_stamps[azimuths_ / 2];
+    if (render_delay.count() > 0) std::this_thread::sleep_for(render_delay);
     return s;
   }
   Time azimuthPeriod() const override { return az_; }
@@ -38,6 +41,8 @@ class FakeRadar : public RadarSensor {
   SE3 T_robot_radar() const override { return SE3(SO3(), Vec3(0.0, 0.0, 1.2)); }
 
   std::vector<double> yaws;  ///< Yaw seen at every azimuth rendered by this instance.
+  /// Wall time a scan takes to "render" (a slow radar model, for the scheduler's tests).
+  std::chrono::milliseconds render_delay{0};
 
  private:
   int azimuths_, bins_;

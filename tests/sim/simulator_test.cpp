@@ -166,12 +166,56 @@ TEST(Simulator, OutputDoesNotDependOnTheNumberOfRenderThreads) {
     EXPECT_EQ(scans0[i].power, scans2[i].power);
     EXPECT_EQ(scans0[i].azimuth_stamps, scans2[i].azimuth_stamps);
   }
+  // The same messages in the same order. Inline rendering delivers each at the first tick at or
+  // after it is due; with render workers a scan still rendering (and what follows it) may come
+  // later, but never after the next control tick (100 ms), when the command source looks.
   ASSERT_EQ(entries0.size(), entries2.size());
+  const Time control = Time::fromMillis(100);
   for (std::size_t i = 0; i < entries0.size(); ++i) {
     EXPECT_EQ(entries0[i].stream, entries2[i].stream);
     EXPECT_EQ(entries0[i].stamp, entries2[i].stamp);
-    EXPECT_EQ(entries0[i].delivered, entries2[i].delivered);
+    EXPECT_GE(entries2[i].delivered, entries0[i].delivered) << i;
+    EXPECT_LE(entries2[i].delivered, ceilToTick(entries0[i].delivered, control)) << i;
   }
+}
+
+// A radar slower than the physics: with render workers the scans are not ready when they are due,
+// the physics runs on, and the consumer still gets every message in the same order, no later than
+// the next control tick; the commands (which see the consumer's state) are the same.
+TEST(Simulator, SlowRenderHoldsBackDeliveriesUntilTheNextControlTickAtTheLatest) {
+  auto runWith = [](int workers) {
+    SimulatorConfig config;
+    config.radar_workers = workers;
+    Rig rig;
+    SimulatorParts parts = makeParts(rig, std::max(workers, 1));
+    for (auto& r : parts.radars) static_cast<FakeRadar*>(r.get())->render_delay = std::chrono::milliseconds(20);
+    Simulator sim(config, std::move(parts));
+    RecordingConsumer consumer(sim.truth());
+    CollectingObserver observer;
+    ConstantCommand cmd(0.8, -0.25, Time::fromSeconds(2.0));
+    sim.addConsumer(consumer);
+    sim.addObserver(observer);
+    sim.setCommandSource(cmd);
+    sim.run();
+    return std::make_pair(observer.commands, consumer.entries);
+  };
+  const auto [commands0, entries0] = runWith(0);
+  const auto [commands2, entries2] = runWith(2);
+  ASSERT_EQ(commands0.size(), commands2.size());
+  for (std::size_t i = 0; i < commands0.size(); ++i) EXPECT_EQ(commands0[i].stamp, commands2[i].stamp);
+  ASSERT_EQ(entries0.size(), entries2.size());
+  const Time control = Time::fromMillis(100);
+  int held_back = 0;
+  for (std::size_t i = 0; i < entries0.size(); ++i) {
+    EXPECT_EQ(entries0[i].stream, entries2[i].stream);
+    EXPECT_EQ(entries0[i].stamp, entries2[i].stamp);
+    EXPECT_GE(entries2[i].delivered, entries0[i].delivered) << i;
+    EXPECT_LE(entries2[i].delivered, ceilToTick(entries0[i].delivered, control)) << i;
+    held_back += entries2[i].delivered > entries0[i].delivered;
+  }
+  // 20 ms of wall time per scan against microseconds of physics per step: the scans (and what
+  // follows them) are held back; the inline run waits instead.
+  EXPECT_GT(held_back, 0);
 }
 
 TEST(Simulator, GyroRatesAreRotatedIntoTheGyroFrame) {
