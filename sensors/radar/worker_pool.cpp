@@ -5,13 +5,14 @@
 #include <algorithm>
 
 namespace rtr::sensors {
-namespace {
 
 double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+namespace {
 
 // Spins until ready() or WorkerPool::kSpin has passed; returns ready().
 template <class Ready>

@@ -143,76 +143,72 @@ TEST(Simulator, RadarAzimuthsSeeThePoseAtTheirOwnTimestamp) {
   }
 }
 
-TEST(Simulator, OutputDoesNotDependOnTheNumberOfRenderThreads) {
-  auto runWith = [](int workers) {
-    SimulatorConfig config;
-    config.radar_workers = workers;
-    Rig rig;
-    Simulator sim(config, makeParts(rig, std::max(workers, 1)));
-    RecordingConsumer consumer(sim.truth());
-    CollectingObserver observer;
-    ConstantCommand cmd(0.8, -0.25, Time::fromSeconds(4.0));
-    sim.addConsumer(consumer);
-    sim.addObserver(observer);
-    sim.setCommandSource(cmd);
-    sim.run();
-    return std::make_pair(observer.scans, consumer.entries);
-  };
-  const auto [scans0, entries0] = runWith(0);
-  const auto [scans2, entries2] = runWith(2);
-  ASSERT_EQ(scans0.size(), 16u);
-  ASSERT_EQ(scans0.size(), scans2.size());
-  for (std::size_t i = 0; i < scans0.size(); ++i) {
-    EXPECT_EQ(scans0[i].power, scans2[i].power);
-    EXPECT_EQ(scans0[i].azimuth_stamps, scans2[i].azimuth_stamps);
-  }
-  // The same messages in the same order. Inline rendering delivers each at the first tick at or
-  // after it is due; with render workers a scan still rendering (and what follows it) may come
-  // later, but never after the next control tick (100 ms), when the command source looks.
-  ASSERT_EQ(entries0.size(), entries2.size());
+// One run of a constant command with `workers` render threads, each radar taking `render_delay`
+// of wall time per scan.
+struct ThreadedRun {
+  std::vector<RadarScan> scans;
+  std::vector<VelocityCommand> commands;
+  std::vector<RecordingConsumer::Entry> entries;
+};
+ThreadedRun runWithWorkers(int workers, Time duration,
+                           std::chrono::milliseconds render_delay = std::chrono::milliseconds(0)) {
+  SimulatorConfig config;
+  config.radar_workers = workers;
+  Rig rig;
+  SimulatorParts parts = makeParts(rig, std::max(workers, 1));
+  for (auto& r : parts.radars) static_cast<FakeRadar*>(r.get())->render_delay = render_delay;
+  Simulator sim(config, std::move(parts));
+  RecordingConsumer consumer(sim.truth());
+  CollectingObserver observer;
+  ConstantCommand cmd(0.8, -0.25, duration);
+  sim.addConsumer(consumer);
+  sim.addObserver(observer);
+  sim.setCommandSource(cmd);
+  sim.run();
+  return {observer.scans, observer.commands, consumer.entries};
+}
+
+// The same messages in the same order. Inline rendering delivers each at the first tick at or
+// after it is due; with render workers a scan still rendering (and what follows it) may come
+// later, but never after the next control tick (100 ms), when the command source looks. Returns
+// how many came later.
+int expectSameDeliveries(const std::vector<RecordingConsumer::Entry>& inline_run,
+                         const std::vector<RecordingConsumer::Entry>& threaded) {
+  EXPECT_EQ(inline_run.size(), threaded.size());
   const Time control = Time::fromMillis(100);
-  for (std::size_t i = 0; i < entries0.size(); ++i) {
-    EXPECT_EQ(entries0[i].stream, entries2[i].stream);
-    EXPECT_EQ(entries0[i].stamp, entries2[i].stamp);
-    EXPECT_GE(entries2[i].delivered, entries0[i].delivered) << i;
-    EXPECT_LE(entries2[i].delivered, ceilToTick(entries0[i].delivered, control)) << i;
+  int held_back = 0;
+  for (std::size_t i = 0; i < std::min(inline_run.size(), threaded.size()); ++i) {
+    EXPECT_EQ(inline_run[i].stream, threaded[i].stream);
+    EXPECT_EQ(inline_run[i].stamp, threaded[i].stamp);
+    EXPECT_GE(threaded[i].delivered, inline_run[i].delivered) << i;
+    EXPECT_LE(threaded[i].delivered, ceilToTick(inline_run[i].delivered, control)) << i;
+    held_back += threaded[i].delivered > inline_run[i].delivered;
   }
+  return held_back;
+}
+
+TEST(Simulator, OutputDoesNotDependOnTheNumberOfRenderThreads) {
+  const ThreadedRun a = runWithWorkers(0, Time::fromSeconds(4.0));
+  const ThreadedRun b = runWithWorkers(2, Time::fromSeconds(4.0));
+  ASSERT_EQ(a.scans.size(), 16u);
+  ASSERT_EQ(a.scans.size(), b.scans.size());
+  for (std::size_t i = 0; i < a.scans.size(); ++i) {
+    EXPECT_EQ(a.scans[i].power, b.scans[i].power);
+    EXPECT_EQ(a.scans[i].azimuth_stamps, b.scans[i].azimuth_stamps);
+  }
+  expectSameDeliveries(a.entries, b.entries);
 }
 
 // A radar slower than the physics: with render workers the scans are not ready when they are due,
 // the physics runs on, and the consumer still gets every message in the same order, no later than
 // the next control tick; the commands (which see the consumer's state) are the same.
 TEST(Simulator, SlowRenderHoldsBackDeliveriesUntilTheNextControlTickAtTheLatest) {
-  auto runWith = [](int workers) {
-    SimulatorConfig config;
-    config.radar_workers = workers;
-    Rig rig;
-    SimulatorParts parts = makeParts(rig, std::max(workers, 1));
-    for (auto& r : parts.radars) static_cast<FakeRadar*>(r.get())->render_delay = std::chrono::milliseconds(20);
-    Simulator sim(config, std::move(parts));
-    RecordingConsumer consumer(sim.truth());
-    CollectingObserver observer;
-    ConstantCommand cmd(0.8, -0.25, Time::fromSeconds(2.0));
-    sim.addConsumer(consumer);
-    sim.addObserver(observer);
-    sim.setCommandSource(cmd);
-    sim.run();
-    return std::make_pair(observer.commands, consumer.entries);
-  };
-  const auto [commands0, entries0] = runWith(0);
-  const auto [commands2, entries2] = runWith(2);
-  ASSERT_EQ(commands0.size(), commands2.size());
-  for (std::size_t i = 0; i < commands0.size(); ++i) EXPECT_EQ(commands0[i].stamp, commands2[i].stamp);
-  ASSERT_EQ(entries0.size(), entries2.size());
-  const Time control = Time::fromMillis(100);
-  int held_back = 0;
-  for (std::size_t i = 0; i < entries0.size(); ++i) {
-    EXPECT_EQ(entries0[i].stream, entries2[i].stream);
-    EXPECT_EQ(entries0[i].stamp, entries2[i].stamp);
-    EXPECT_GE(entries2[i].delivered, entries0[i].delivered) << i;
-    EXPECT_LE(entries2[i].delivered, ceilToTick(entries0[i].delivered, control)) << i;
-    held_back += entries2[i].delivered > entries0[i].delivered;
-  }
+  const auto slow = std::chrono::milliseconds(20);
+  const ThreadedRun a = runWithWorkers(0, Time::fromSeconds(2.0), slow);
+  const ThreadedRun b = runWithWorkers(2, Time::fromSeconds(2.0), slow);
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) EXPECT_EQ(a.commands[i].stamp, b.commands[i].stamp);
+  const int held_back = expectSameDeliveries(a.entries, b.entries);
   // 20 ms of wall time per scan against microseconds of physics per step: the scans (and what
   // follows them) are held back; the inline run waits instead.
   EXPECT_GT(held_back, 0);

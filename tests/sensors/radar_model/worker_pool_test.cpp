@@ -4,8 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <time.h>
-
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -13,12 +11,6 @@
 
 namespace rtr::sensors {
 namespace {
-
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 TEST(WorkerPool, EveryIndexRunsOnceInEveryRun) {
   for (const int threads : {1, 2, 4}) {
