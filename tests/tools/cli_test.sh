@@ -3,10 +3,7 @@
 # usage errors exit 2, failures exit 1 with the message on stderr.
 set -u
 rtr=$1
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 out=$("$rtr" --help); check "--help" 0 $?
 grep -q "run" <<<"$out" || { echo "FAIL: --help does not list 'run'"; fail=1; }
 out=$("$rtr" --version); check "--version" 0 $?

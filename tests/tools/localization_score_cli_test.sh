@@ -6,13 +6,7 @@
 # at-rest jitter of the teach's last samples do not enter it.
 set -u
 rtr=$1
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
-has() { # name pattern text
-  if grep -qF -- "$2" <<<"$3"; then echo "ok: $1"; else echo "FAIL: $1: no '$2' in:"; echo "$3"; fail=1; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/rtr_localization_score_cli.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 run=$tmp/run

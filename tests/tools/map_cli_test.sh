@@ -3,12 +3,9 @@
 # (tests/data/mapping/small_loop_map.sqlite, a 70 m planar teach) and on bad files.
 set -u
 rtr=$1
-fail=0
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
 cp tests/data/mapping/small_loop_map.sqlite "$tmp/map.sqlite"
 out=$("$rtr" map info "$tmp/map.sqlite" --json); check "map info --json" 0 $?
 grep -q '"vertices":142' <<<"$out" || { echo "FAIL: map info printed '$out'"; fail=1; }

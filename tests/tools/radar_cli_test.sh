@@ -8,10 +8,7 @@ shared=${RTR_SHARED_DIR:-$2}
 data=$shared/data/real_radar/radiate_tiny_foggy
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 
 out=$("$rtr" radar stats "$data/000001.png" --format radiate --min-range 0 --max-range 1000 --json)
 check "stats --json" 0 $?

@@ -7,10 +7,7 @@ rtr=$1
 fixture=tests/data/runs/tiny_run
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 expect_message() { # name expected_substring actual_message
   grep -qF -- "$2" <<<"$3" || { echo "FAIL: $1: message was '$3', expected it to contain '$2'"; fail=1; }
 }

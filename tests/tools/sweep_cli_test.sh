@@ -4,13 +4,7 @@
 # the Slurm environment as the default shard, merge, and the messages of bad input.
 set -u
 rtr=$1
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
-has() { # name pattern text
-  if grep -qF -- "$2" <<<"$3"; then echo "ok: $1"; else echo "FAIL: $1: no '$2' in:"; echo "$3"; fail=1; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/rtr_sweep_cli.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_COUNT SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_STEP

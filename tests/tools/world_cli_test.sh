@@ -6,10 +6,7 @@ rtr=$1
 world=scenarios/worlds/grassy_loop.yaml
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-fail=0
-check() { # name expected_code actual_code
-  if [[ $2 != "$3" ]]; then echo "FAIL: $1: expected exit $2, got $3"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 json=$("$rtr" world stats "$world" --json); check "world stats --json" 0 $?
 for key in route_length_m structure_m2_per_m gps_blocked_fraction mesh_triangles content_hash; do
   grep -q "\"$key\"" <<<"$json" || { echo "FAIL: stats JSON lacks $key: $json"; fail=1; }
