@@ -53,6 +53,13 @@ Detector::Detector(const DetectorConfig& config) : config_(config) {
   for (int n = 1; n <= 2 * config_.training_cells; ++n) {
     cacfar_scale_[n] = n * (std::pow(config_.cacfar_pfa, -1.0 / n) - 1.0);
   }
+  // The largest byte whose power is at or below the method's offset: thresholds a * Z + offset
+  // with a, Z >= 0 are at least the offset in floating point too (rounding is monotonic).
+  // CA-CFAR has no offset (and k-strongest no threshold): -1, no byte is settled early.
+  const double offset = config_.method == DetectorMethod::kBfar    ? config_.bfar_b
+                        : config_.method == DetectorMethod::kGoCfar ? config_.gocfar_b
+                                                                    : -1.0;
+  while (floor_byte_ < 255 && power_[floor_byte_ + 1] <= offset) ++floor_byte_;
 }
 
 double Detector::caCfarScale(int training_cells_used) const {
@@ -99,10 +106,13 @@ void Detector::detect(const std::uint8_t* row, int num_bins, int first_bin, int 
       if (nl + nr == 0) return;
       mask[b] = power_[row[b]] > threshold(P[l1] - P[l0], nl, P[r1] - P[r0], nr) ? 1 : 0;
     };
-    // Full windows in [lo, hi]: the same arithmetic without the clipping.
+    // Full windows in [lo, hi]: the same arithmetic without the clipping. A byte at or below
+    // `floor_byte_` cannot exceed a threshold that is never below the method's offset, so most
+    // bins (the noise) are settled by one byte compare.
     const int lo = std::max(first_bin, g + n), hi = std::min(last_bin, num_bins - 1 - g - n);
     for (int b = first_bin; b <= std::min(last_bin, lo - 1); ++b) clipped(b);
     for (int b = lo; b <= hi; ++b) {
+      if (row[b] <= floor_byte_) continue;
       mask[b] =
           power_[row[b]] > threshold(P[b - g] - P[b - g - n], n, P[b + g + 1 + n] - P[b + g + 1], n)
               ? 1

@@ -89,6 +89,7 @@ class Detector {
   std::array<double, 256> power_{};
   std::vector<double> cacfar_scale_;   // by the number of training cells used, 0..2 * training
   std::vector<double> inverse_count_;  // 1 / count, 0 for count 0
+  int floor_byte_ = -1;  // bytes at or below it never pass the threshold (-1: none known)
 };
 
 }  // namespace rtr::radar

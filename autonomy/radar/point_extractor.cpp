@@ -1,6 +1,7 @@
 #include "autonomy/radar/point_extractor.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "autonomy/common/config_error.hpp"
 
@@ -22,10 +23,12 @@ std::vector<PointExtractor::Peak> PointExtractor::centroids(
   std::vector<Peak> out;
   const auto& power = detector_.powerTable();
   const int n = static_cast<int>(mask.size());
+  const std::uint8_t* m = mask.data();
   for (int b = 0; b < n;) {
-    if (!mask[b]) {
-      ++b;
-      continue;
+    if (!m[b]) {  // jump to the next detection (memchr scans many bytes per step)
+      const void* next = std::memchr(m + b, 1, static_cast<std::size_t>(n - b));
+      if (next == nullptr) break;
+      b = static_cast<int>(static_cast<const std::uint8_t*>(next) - m);
     }
     double sw = 0.0, swb = 0.0;
     std::uint8_t peak = 0;

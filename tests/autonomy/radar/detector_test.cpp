@@ -5,6 +5,7 @@
 // cells per side, E[exp(-s max(S_l, S_r))] = 2 (1+s)^-n - 2 sum_k C(n-1+k, k) (2+s)^-(n+k).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "autonomy/common/config_error.hpp"
@@ -176,6 +177,68 @@ TEST(Detector, KStrongestKeepsTheStrongest) {
   EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 3);
   EXPECT_TRUE(mask[10] && mask[20] && mask[30]);
   EXPECT_FALSE(mask[95]);
+}
+
+// The detector's shortcuts (prefix sums, clipped windows, bytes at or below the offset settled
+// without a threshold) against the definition: for each bin, both windows summed directly.
+std::vector<std::uint8_t> referenceMask(const DetectorConfig& cfg, const std::vector<std::uint8_t>& row,
+                                        int first, int last) {
+  const int n_bins = static_cast<int>(row.size()), g = cfg.guard_cells, n = cfg.training_cells;
+  std::vector<std::uint8_t> mask(row.size(), 0);
+  const Detector det(cfg);
+  for (int b = first; b <= last; ++b) {
+    double sl = 0.0, sr = 0.0;
+    int nl = 0, nr = 0;
+    for (int i = std::max(0, b - g - n); i < std::max(0, b - g); ++i) sl += powerOfByte(row[i]), ++nl;
+    for (int i = b + g + 1; i < std::min(n_bins, b + g + 1 + n); ++i) sr += powerOfByte(row[i]), ++nr;
+    if (nl + nr == 0) continue;
+    double t = 0.0;
+    if (cfg.method == DetectorMethod::kBfar) t = cfg.bfar_a * (sl + sr) / (nl + nr) + cfg.bfar_b;
+    if (cfg.method == DetectorMethod::kCaCfar) t = det.caCfarScale(nl + nr) * (sl + sr) / (nl + nr);
+    if (cfg.method == DetectorMethod::kGoCfar) {
+      t = cfg.gocfar_a * std::max(nl ? sl / nl : 0.0, nr ? sr / nr : 0.0) + cfg.gocfar_b;
+    }
+    mask[b] = powerOfByte(row[b]) > t ? 1 : 0;
+  }
+  return mask;
+}
+
+TEST(Detector, MatchesTheDirectWindowSumsForEveryCfar) {
+  Rng rng = makeRng(7, "test/detector_reference");
+  std::vector<std::uint8_t> row(700), mask;
+  Detector::Workspace ws;
+  for (DetectorMethod method : {DetectorMethod::kBfar, DetectorMethod::kCaCfar, DetectorMethod::kGoCfar}) {
+    DetectorConfig cfg;
+    cfg.method = method;
+    cfg.training_cells = 20;
+    cfg.guard_cells = 3;
+    // Offsets at a table entry (byte 50 exactly) and between two entries.
+    for (double offset : {powerOfByte(50), 400.0}) {
+      cfg.bfar_b = cfg.gocfar_b = offset;
+      const Detector det(cfg);
+      int floor_byte = 0;  // the largest byte whose power is at or below the offset
+      while (powerOfByte(static_cast<std::uint8_t>(floor_byte + 1)) <= offset) ++floor_byte;
+      int detections = 0, near_offset = 0;
+      for (int k = 0; k < 40; ++k) {
+        // Strong noise, and weak noise under which the offset alone decides near byte 50.
+        const double noise = k % 2 == 0 ? kNoiseMean : 2.0;
+        for (auto& b : row) b = eval::byteOfPower(noise * rng.exponential());
+        // Targets, some right at the offset's byte and just above it.
+        for (int b = 10 + k; b < 690; b += 37) row[b] = static_cast<std::uint8_t>(45 + (b % 12));
+        const int first = k % 3 == 0 ? 0 : 15, last = k % 3 == 1 ? 699 : 650;
+        det.detect(row.data(), 700, first, last, ws, mask);
+        ASSERT_EQ(mask, referenceMask(cfg, row, first, last)) << toString(method) << " row " << k;
+        for (int b = first; b <= last; ++b) {
+          detections += mask[b];
+          near_offset += mask[b] && row[b] == floor_byte + 1;
+        }
+      }
+      EXPECT_GT(detections, 100) << toString(method);  // the comparison is not trivially empty
+      if (method != DetectorMethod::kCaCfar) {
+        EXPECT_GT(near_offset, 0) << toString(method);
+      }
+    }
+  }
 }
 
 TEST(Detector, PowerTableIsHalfDecibelPerCount) {
