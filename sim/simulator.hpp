@@ -49,7 +49,11 @@ struct SimulatorConfig {
   double progress_period_s = 5.0;  ///< Sim time between progress callbacks.
   /// Worker threads rendering radar scans (0 = render on the simulation thread). Output is the
   /// same for any count when the radar model derives its noise from (seed, scan index).
-  int radar_workers = 2;
+  /// One worker whose radar model casts each scan on its own 2 threads (RadarConfig::threads)
+  /// beats two workers of one thread each in the closed loop on 2 cores: the scan due at the next
+  /// control tick catches up with the physics twice as fast (short CI repeat: render waits of the
+  /// simulation thread 1.7-2.1 s -> 0.8-1.1 s, real-time factor +5-8%, measured alternating).
+  int radar_workers = 1;
   LatencyConfig latency;
   void validate() const;
 };
