@@ -42,6 +42,8 @@ void readOdometry(const YamlReader& r, odometry::OdometryConfig& c) {
     RTR_READ(*icp, c.icp, max_iterations);
     RTR_READ(*icp, c.icp, initial_pairing_m);
     RTR_READ(*icp, c.icp, final_pairing_m);
+    RTR_READ(*icp, c.icp, pairing_shrink);
+    RTR_READ(*icp, c.icp, pairing_step_margin);
     RTR_READ(*icp, c.icp, cauchy_k);
     RTR_READ(*icp, c.icp, point_sigma_m);
     RTR_READ(*icp, c.icp, line_radius_m);

@@ -17,6 +17,8 @@ void IcpConfig::validate() const {
   checkConfig(initial_pairing_m >= final_pairing_m, "initial_pairing_m",
               "must be at least final_pairing_m");
   checkConfig(pairing_shrink > 0.0 && pairing_shrink <= 1.0, "pairing_shrink", "must be in (0, 1]");
+  checkConfig(std::isfinite(pairing_step_margin) && pairing_step_margin >= 0.0,
+              "pairing_step_margin", "must be finite and >= 0 (0: the geometric schedule only)");
   checkConfig(cauchy_k > 0.0, "cauchy_k", "must be positive");
   checkConfig(point_sigma_m > 0.0, "point_sigma_m", "must be positive");
   checkConfig(std::isfinite(line_radius_m) && line_radius_m >= 0.0, "line_radius_m",
@@ -269,6 +271,12 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
     for (int i = 6; i < 12; ++i) active.push_back(i);
   if (with_bias) active.push_back(12);
   const int n = static_cast<int>(active.size());
+  // The farthest point and the largest time offset bound how far a step moves any point.
+  double r_far = 0.0, dt_far = 0.0;
+  for (const IcpPoint& pt : points) {
+    r_far = std::max(r_far, pt.p_robot.norm());
+    dt_far = std::max(dt_far, std::abs((pt.stamp - guess.stamp).seconds()));
+  }
   for (int it = 0; it < cfg.max_iterations; ++it) {
     const Linearization lin = linearize(points, map, x, b, priors, cfg, pairing);
     result.iterations = it + 1;
@@ -305,7 +313,13 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
       result.gyro_bias_variance = ldlt.solve(unit)(n - 1);
     }
     const bool at_final = pairing <= cfg.final_pairing_m;
-    pairing = std::max(cfg.final_pairing_m, pairing * cfg.pairing_shrink);
+    pairing *= cfg.pairing_shrink;
+    if (cfg.pairing_step_margin > 0.0) {
+      const double moved = d.head<3>().norm() + r_far * d.segment<3>(3).norm() +
+                           dt_far * (d.segment<3>(6).norm() + r_far * d.segment<3>(9).norm());
+      pairing = std::min(pairing, cfg.pairing_step_margin * moved);
+    }
+    pairing = std::max(cfg.final_pairing_m, pairing);
     if (at_final && d.head<3>().norm() < cfg.converged_translation_m &&
         d.segment<3>(3).norm() < cfg.converged_rotation_rad) {
       result.status = IcpStatus::kConverged;

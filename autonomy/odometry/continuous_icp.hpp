@@ -44,6 +44,15 @@ struct IcpConfig {
   double initial_pairing_m = 5.0;
   double final_pairing_m = 1.0;
   double pairing_shrink = 0.7;
+  /// Shrinking as ICP converges (REFERENCE.md §1.2): after a step that moved no scan point by
+  /// more than m (bounded by |d_rho| + r |d_phi| + dt (|d_v| + r |d_omega|) for the scan's
+  /// farthest point r and its largest time offset dt from the scan stamp), the next pairing
+  /// distance is at most pairing_step_margin * m, never below final_pairing_m. With the gyro and
+  /// WNOA prediction the first step is usually centimetres, so the fixed 0.7 per iteration from
+  /// 5 m alone forced five iterations before convergence could even be tested (6.6 on average on
+  /// `rtr bench odometry`). A guess that is metres off keeps the geometric schedule. 3 = a
+  /// pairing distance three times the last correction; 0 = the geometric schedule only.
+  double pairing_step_margin = 3.0;
   /// Cauchy scale k on the whitened residual (about 0.8, REFERENCE.md §1.2).
   double cauchy_k = 0.8;
   /// Point residual standard deviation (m) per axis: 1 m makes k act in metres, as published.

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "autonomy/common/config_error.hpp"
 #include "autonomy/odometry/continuous_icp.hpp"
 #include "tools/eval/synthetic_scene.hpp"
 
@@ -123,6 +124,53 @@ TEST(ContinuousIcp, RecoversSe3OffsetsForwardAndInverse) {
   for (const Vec3& p : a) a_in_T.push_back(T.inverse() * p);
   for (const Vec3& p : b) b_in_T.push_back(T.inverse() * p);
   expectRecovers(b_in_T, a_in_T, T.inverse(), rng, 0.5, 4.0 * kDeg, false, "SE(3) inverse");
+}
+
+// Shrinking the pairing distance with the step (pairing_step_margin): from a guess centimetres
+// off, convergence is tested from the second iteration instead of the sixth, at the same answer;
+// from a guess over a metre off, the step keeps the geometric schedule and the offset is still
+// recovered.
+TEST(ContinuousIcp, PairingDistanceShrinksWithTheStep) {
+  const eval::SyntheticScene scene = eval::makeYardScene(23, 30.0);
+  Rng rng = makeRng(23, "test/icp_schedule");
+  const auto map = eval::sampleSurfaces(scene, 0.05, 1.2, rng);
+  const auto scan_world = eval::sampleSurfaces(scene, 0.05, 1.2, rng);
+  const SE3 T_true = SE3::fromXyYaw(0.4, 0.2, 3.0 * kDeg);
+  const auto scan = asScan(scan_world, T_true);
+  IcpConfig fixed, adaptive;
+  fixed.pairing_step_margin = 0.0;
+  ASSERT_GT(adaptive.pairing_step_margin, 0.0);  // the default
+  const TrajectoryState near{Time{}, T_true * SE3::fromXyYaw(0.03, -0.02, 0.2 * kDeg), Vec6::Zero()};
+  const IcpResult a = solveIcp(scan, map, near, IcpPriors{}, adaptive);
+  const IcpResult f = solveIcp(scan, map, near, IcpPriors{}, fixed);
+  ASSERT_EQ(a.status, IcpStatus::kConverged);
+  ASSERT_EQ(f.status, IcpStatus::kConverged);
+  std::printf("near guess: %d iterations adaptive, %d fixed\n", a.iterations, f.iterations);
+  EXPECT_GE(f.iterations, 6);  // 5 m shrinking by 0.7 reaches 1 m at the sixth
+  EXPECT_LE(a.iterations, 4);
+  const PoseError between = poseError(a.state.T_world_robot, f.state.T_world_robot);
+  EXPECT_LT(between.translation_m, 2e-3);
+  EXPECT_LT(between.rotation_deg, 0.01);
+
+  const TrajectoryState far{Time{}, T_true * SE3::fromXyYaw(1.2, -0.9, 4.0 * kDeg), Vec6::Zero()};
+  IcpConfig far_cfg = adaptive;
+  far_cfg.max_iterations = 40;
+  const IcpResult r = solveIcp(scan, map, far, IcpPriors{}, far_cfg);
+  EXPECT_EQ(r.status, IcpStatus::kConverged);
+  const PoseError e = poseError(r.state.T_world_robot, T_true);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_deg, 0.05);
+}
+
+TEST(ContinuousIcp, BadPairingMarginNamesTheKey) {
+  IcpConfig c;
+  c.pairing_step_margin = -1.0;
+  try {
+    c.validate();
+    FAIL() << "a negative margin was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "pairing_step_margin");
+  }
 }
 
 TEST(ContinuousIcp, TooFewMatchesIsReportedNotThrown) {
