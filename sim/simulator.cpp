@@ -124,6 +124,12 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
   // rendered from a live TruthWindow; rendering inline needs the whole scan simulated first.
   const bool live_windows = config_.radar_workers > 0;
   Vec3 last_position = truth_.latest().T_world_robot.translation();
+  // Physics CPU is timed on every kPhysicsCpuSampling-th step and scaled: reading a thread's CPU
+  // clock is a system call (1.6 us here), and timing all 500 steps per simulated second cost
+  // 1.6 ms, a fortieth of the simulation thread's work.
+  constexpr int kPhysicsCpuSampling = 16;
+  std::int64_t physics_steps = 0;
+  double physics_cpu_sampled_s = 0.0;
 
   auto notifyRadar = [&](RenderedScan&& r) {
     if (r.abandoned) return;  // the run ended before its last azimuth
@@ -192,8 +198,10 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
 
     // One physics step.
     t += dt;
-    {
-      ScopedCpu cpu(result.physics_cpu_s);
+    if (++physics_steps % kPhysicsCpuSampling == 0) {
+      ScopedCpu cpu(physics_cpu_sampled_s);
+      plant.advanceTo(t);
+    } else {
       plant.advanceTo(t);
     }
     const PlantState s = plant.state();
@@ -268,6 +276,7 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
   im.open_windows.clear();
   collect(true);
   result.sim_time = t;
+  result.physics_cpu_s = physics_cpu_sampled_s * kPhysicsCpuSampling;
   result.final_state = plant.state();
   if (progress_) progress_(Progress{t, result.distance_m, result.scans});
   return result;

@@ -86,7 +86,8 @@ struct RunResult {
   std::int64_t gps_fixes = 0;
   std::int64_t commands = 0;
   PlantState final_state;
-  /// CPU time of the simulation thread in the vehicle's physics steps (s; timing only).
+  /// CPU time of the simulation thread in the vehicle's physics steps (s; timing only): one step
+  /// in 16 is timed and the sum scaled by 16.
   double physics_cpu_s = 0.0;
 };
 
