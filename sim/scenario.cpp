@@ -144,10 +144,10 @@ Phase readPhase(const YamlReader& r) {
   return phase;
 }
 
-void readSimulation(const YamlReader& r, SimulatorConfig& c) {
+void readSimulation(const YamlReader& r, SimulatorConfig& c, bool& radar_workers_set) {
   r.read("control_period_s", c.control_period_s);
   r.read("max_sim_time_s", c.max_sim_time_s);
-  r.read("radar_workers", c.radar_workers);
+  radar_workers_set = r.read("radar_workers", c.radar_workers);
   if (auto lat = r.optionalChild("latency")) {
     lat->read("radar_s", c.latency.radar_s);
     lat->read("gyro_s", c.latency.gyro_s);
@@ -272,7 +272,7 @@ Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::
     readSensorConfigs(*sensors, sc.modules);
   }
   sc.T_robot_gps = antennaMount(sc.modules);
-  if (auto sim = root.optionalChild("simulation")) readSimulation(*sim, sc.simulation);
+  if (auto sim = root.optionalChild("simulation")) readSimulation(*sim, sc.simulation, sc.radar_workers_set);
   sc.simulation.gyro_period_s = gyroPeriod(sc.modules);
   sc.simulation.gps_period_s = gpsPeriod(sc.modules);
   if (auto rec = root.optionalChild("recording")) readRecording(*rec, sc.recording);

@@ -85,6 +85,7 @@ struct Scenario {
   SE3 T_robot_gyro;                   ///< Ouster IMU below the radar (REFERENCE.md §2).
   SE3 T_robot_gps;                    ///< RTK antenna (from GpsConfig::antenna_robot_m).
   SimulatorConfig simulation;
+  bool radar_workers_set = false;  ///< The file chose simulation.radar_workers itself.
   RecordingConfig recording;
   /// The stack's configuration (autonomy: overrides), with the robot's calibrated extrinsics.
   navigation::NavigatorConfig navigator;

@@ -101,7 +101,8 @@ for i in $(seq 1 "$iterations"); do
   code=$?
   leftovers=$(cd "$tmp" && ls -d "k$i" "k$i".* 2>/dev/null | grep -v "^k$i.stderr$" | tr '\n' ' ')
   if [[ -e $out ]]; then
-    ((code == 0)) || failure "$i" "$out exists but $mode exited $code"
+    # 137: killed after the final rename, while exiting (the directory must still be whole).
+    ((code == 0 || code == 137)) || failure "$i" "$out exists but $mode exited $code"
     check_complete "$i" "$out"
     [[ $leftovers == "k$i " ]] || failure "$i" "beside the complete directory: $leftovers"
     completed=$((completed + 1))

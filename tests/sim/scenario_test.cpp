@@ -56,6 +56,20 @@ TEST_F(ScenarioFiles, ResolvesAMinimalTeach) {
   EXPECT_DOUBLE_EQ(s.teach().pilot.distance_m, 25.0);
   EXPECT_TRUE(s.hasRepeats());
   EXPECT_EQ(s.phases[1].repeat_count, 2);
+  EXPECT_FALSE(s.radar_workers_set);  // rtr dataset then picks its own
+  EXPECT_EQ(s.simulation.radar_workers, SimulatorConfig{}.radar_workers);
+}
+
+TEST_F(ScenarioFiles, RemembersThatTheFileChoseTheRadarWorkers) {
+  const fs::path f = write("workers.yaml",
+                           "world: world.yaml\n"
+                           "simulation: {radar_workers: 3}\n"
+                           "phases:\n"
+                           "  - kind: teach\n"
+                           "    pilot: {distance_m: 5}\n");
+  const Scenario s = loadScenario(f);
+  EXPECT_TRUE(s.radar_workers_set);
+  EXPECT_EQ(s.simulation.radar_workers, 3);
 }
 
 TEST_F(ScenarioFiles, ReadsScriptedCommandsAndPoses) {
