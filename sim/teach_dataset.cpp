@@ -29,7 +29,9 @@ struct FormatProbe : SimObserver {
 
 }  // namespace
 
-int radarWorkers(const Scenario& scenario) { return scenario.simulation.radar_workers; }
+int radarWorkers(const Scenario& scenario) {
+  return scenario.radar_workers_set ? scenario.simulation.radar_workers : 2;
+}
 
 DatasetSummary writeTeachDataset(const Scenario& scenario, TeachRig& rig, const DatasetOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();

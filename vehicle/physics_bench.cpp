@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 
+#include "autonomy/common/cpu_clock.hpp"
 #include "vehicle/bullet_scene.hpp"
 #include "vehicle/warthog.hpp"
 
@@ -14,14 +14,6 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// CPU time of the calling thread (s): what the physics costs on one core, whatever else the
-/// machine is running.
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <mutex>
 
 #include "autonomy/common/config_error.hpp"
+#include "autonomy/common/cpu_clock.hpp"
 #include "autonomy/control/ipopt_adapter.hpp"
 
 namespace rtr::control {
@@ -23,12 +23,6 @@ std::mutex& ipoptMutex() {
 
 enum class StartMode { kNone, kCold, kWarm };
 
-// CPU time of the calling thread (ms): unlike wall time, insensitive to other processes' load.
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 }  // namespace
 
@@ -240,7 +234,7 @@ MpcResult PathTrackingMpc::solve(Time stamp, const SE2& T_world_robot,
   Ipopt::ApplicationReturnStatus rc;
   {
     std::lock_guard<std::mutex> lock(ipoptMutex());
-    const double cpu0 = threadCpuMs();
+    const double cpu0 = 1e3 * threadCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     if (mode != s.built) {
       s.setMode(mode);
@@ -251,7 +245,7 @@ MpcResult PathTrackingMpc::solve(Time stamp, const SE2& T_world_robot,
     }
     const auto t1 = std::chrono::steady_clock::now();
     result.solve_time_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    result.solve_cpu_ms = threadCpuMs() - cpu0;
+    result.solve_cpu_ms = 1e3 * threadCpuSeconds() - cpu0;
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = s.app->Statistics();
     result.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
   }

@@ -1,17 +1,10 @@
 #include "sensors/radar/worker_pool.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 
+#include "autonomy/common/cpu_clock.hpp"
+
 namespace rtr::sensors {
-
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 namespace {
 
 // Spins until ready() or WorkerPool::kSpin has passed; returns ready().

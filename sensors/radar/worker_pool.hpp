@@ -19,9 +19,6 @@
 
 namespace rtr::sensors {
 
-/// CPU time of the calling thread (s).
-double threadCpuSeconds();
-
 class WorkerPool {
  public:
   /// `threads` >= 1 threads in all: the caller of run() and threads - 1 started here.

@@ -6,6 +6,8 @@
 
 #include <fstream>
 
+#include "sim/teach_dataset.hpp"
+
 namespace rtr::sim {
 namespace {
 namespace fs = std::filesystem;
@@ -56,8 +58,9 @@ TEST_F(ScenarioFiles, ResolvesAMinimalTeach) {
   EXPECT_DOUBLE_EQ(s.teach().pilot.distance_m, 25.0);
   EXPECT_TRUE(s.hasRepeats());
   EXPECT_EQ(s.phases[1].repeat_count, 2);
-  EXPECT_FALSE(s.radar_workers_set);  // rtr dataset then picks its own
+  EXPECT_FALSE(s.radar_workers_set);
   EXPECT_EQ(s.simulation.radar_workers, SimulatorConfig{}.radar_workers);
+  EXPECT_EQ(radarWorkers(s), 2);  // a dataset recording picks its own
 }
 
 TEST_F(ScenarioFiles, RemembersThatTheFileChoseTheRadarWorkers) {
@@ -70,6 +73,7 @@ TEST_F(ScenarioFiles, RemembersThatTheFileChoseTheRadarWorkers) {
   const Scenario s = loadScenario(f);
   EXPECT_TRUE(s.radar_workers_set);
   EXPECT_EQ(s.simulation.radar_workers, 3);
+  EXPECT_EQ(radarWorkers(s), 3);
 }
 
 TEST_F(ScenarioFiles, ReadsScriptedCommandsAndPoses) {

@@ -9,9 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <iostream>
 
+#include "autonomy/common/cpu_clock.hpp"
 #include "autonomy/localization/localizer.hpp"
 #include "autonomy/mapping/map_store.hpp"
 #include "sim/planar_teach.hpp"
@@ -21,13 +21,6 @@
 namespace rtr::cli {
 namespace {
 
-// CPU time of this thread (ms): on a shared machine, wall time also counts the time other
-// processes hold the core.
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -93,9 +86,9 @@ class BenchLocalizationCommand : public Command {
       in.T_odom_robot = d.odometry[k].toSE3();
       in.points_robot = pts;
       const auto t0 = Clock::now();
-      const double c0 = threadCpuMs();
+      const double c0 = 1e3 * threadCpuSeconds();
       const localization::LocalizationResult r = loc.localize(in);
-      ms.push_back(threadCpuMs() - c0);
+      ms.push_back(1e3 * threadCpuSeconds() - c0);
       wall_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       localized += r.status == localization::LocalizationResult::Status::kLocalized;
       iterations.push_back(r.icp.iterations);
@@ -109,10 +102,10 @@ class BenchLocalizationCommand : public Command {
       if (k % 10 == 0) {
         const KdTree<2> tree(std::vector<Vec2>(s.points.begin(), s.points.end()));
         const SE2 T = SE2::fromSE3(map.graph.vertex(r.vertex).T_vertex_submap.inverse() * r.T_vertex_robot);
-        const double b0 = threadCpuMs();
+        const double b0 = 1e3 * threadCpuSeconds();
         int found = 0;
         for (const Vec2& q : thinned) found += tree.nearest(T * q, config.icp.final_max_pair_m).has_value();
-        baseline_ms.push_back(threadCpuMs() - b0);
+        baseline_ms.push_back(1e3 * threadCpuSeconds() - b0);
         raw_points += static_cast<double>(found);  // keeps the pass from being optimised away
       }
     }

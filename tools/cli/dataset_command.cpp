@@ -46,10 +46,7 @@ class DatasetCommand : public Command {
   int run() override {
     const auto wall_start = std::chrono::steady_clock::now();
     sim::Scenario scenario = sim::loadScenario(scenario_);
-    // Without a stack to run, the simulation thread only steps the physics: two scans rendered
-    // at once on one thread each beat the closed loop's default (one worker, 2 threads per scan)
-    // here (Parking Loop teach: 24-27x against 18-20x real time).
-    if (!scenario.radar_workers_set) scenario.simulation.radar_workers = 2;
+    scenario.simulation.radar_workers = sim::radarWorkers(scenario);
     sim::TeachRig rig = sim::buildTeachRig(scenario);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     const double setup_cpu_s = sim::processCpuSeconds();

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "autonomy/common/cpu_clock.hpp"
+
 namespace rtr::sensors {
 namespace {
 
