@@ -79,7 +79,8 @@ void readLocalization(const YamlReader& r, localization::LocalizerConfig& c) {
   RTR_READ(r, c, min_matched_points);
   RTR_READ(r, c, min_matched_ratio);
   RTR_READ(r, c, max_consecutive_poor);
-  RTR_READ(r, c, prior_translation_sigma_m);
+  RTR_READ(r, c, prior_longitudinal_sigma_m);
+  RTR_READ(r, c, prior_lateral_sigma_m);
   RTR_READ(r, c, prior_rotation_sigma_rad);
   RTR_READ(r, c, scan_voxel_m);
   RTR_READ(r, c, scan_min_range_m);

@@ -14,7 +14,8 @@
 //                    recent_scans|sliding_map, submap_scans, submap_voxel_m,
 //                    submap_max_points)
 //     localization: {min_matched_points, min_matched_ratio, max_consecutive_poor,
-//                    prior_translation_sigma_m, prior_rotation_sigma_rad, scan_voxel_m,
+//                    prior_longitudinal_sigma_m, prior_lateral_sigma_m, prior_rotation_sigma_rad,
+//                    scan_voxel_m,
 //                    scan_min_range_m, nearest_submap,
 //                    search: {window_back, window_ahead, rotation_weight_m},
 //                    icp: {max_iterations, initial_max_pair_m, final_max_pair_m, cauchy_k,

@@ -21,7 +21,8 @@ void LocalizerConfig::validate() const {
   checkConfig(min_matched_points >= 3, "min_matched_points", "must be >= 3 (a planar pose has 3 dof)");
   checkConfig(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio", "must be in [0, 1]");
   checkConfig(max_consecutive_poor >= 1, "max_consecutive_poor", "must be >= 1");
-  checkConfig(prior_translation_sigma_m > 0.0, "prior_translation_sigma_m", "must be > 0");
+  checkConfig(prior_longitudinal_sigma_m > 0.0, "prior_longitudinal_sigma_m", "must be > 0");
+  checkConfig(prior_lateral_sigma_m > 0.0, "prior_lateral_sigma_m", "must be > 0");
   checkConfig(prior_rotation_sigma_rad > 0.0, "prior_rotation_sigma_rad", "must be > 0");
   checkConfig(increment_translation_sigma_fraction >= 0.0, "increment_translation_sigma_fraction", "must be >= 0");
   checkConfig(increment_rotation_sigma_rad_per_m >= 0.0, "increment_rotation_sigma_rad_per_m", "must be >= 0");
@@ -41,8 +42,7 @@ const char* toString(LocalizationResult::Status s) {
 Localizer::Localizer(const mapping::TeachMap& map, const LocalizerConfig& config)
     : map_(map), config_(config), path_(map.graph) {
   config_.validate();
-  const double st = config_.prior_translation_sigma_m, sr = config_.prior_rotation_sigma_rad;
-  reset(0, SE3(), Vec3(st * st, st * st, sr * sr).asDiagonal());
+  reset(0, SE3(), priorCovariance());
 }
 
 void Localizer::reset(mapping::VertexId vertex, const SE3& T_vertex_robot, const Mat3& covariance) {
@@ -92,9 +92,14 @@ std::vector<Vec2> thinScan(std::span<const Vec3> points_robot, const LocalizerCo
   return out;
 }
 
+Mat3 Localizer::priorCovariance() const {
+  const double sx = config_.prior_longitudinal_sigma_m, sy = config_.prior_lateral_sigma_m;
+  const double sr = config_.prior_rotation_sigma_rad;
+  return Vec3(sx * sx, sy * sy, sr * sr).asDiagonal();
+}
+
 Mat3 Localizer::incrementCovariance(const SE3& T_increment, const std::optional<Mat6>& given) const {
-  const double st = config_.prior_translation_sigma_m, sr = config_.prior_rotation_sigma_rad;
-  Mat3 Q = Vec3(st * st, st * st, sr * sr).asDiagonal();
+  Mat3 Q = priorCovariance();
   if (given) {
     const int idx[3] = {0, 1, 5};
     for (int r = 0; r < 3; ++r)

@@ -38,9 +38,17 @@ struct LocalizerConfig {
   /// Lost after this many consecutive poor matches (8 scans = 2 s at 4 Hz).
   int max_consecutive_poor = 8;
   /// Prior covariance added per scan on top of the propagated posterior and the odometry
-  /// increment (robot frame): models odometry error the increment covariance does not carry.
-  double prior_translation_sigma_m = 0.05;
-  double prior_rotation_sigma_rad = 0.01;
+  /// increment (robot frame, per axis): the odometry's scan-to-scan error that the
+  /// distance-proportional increment model below does not carry. Calibrated on the simulated
+  /// odometry (`rtr odometry` on `rtr dataset` recordings of the Parking and Woody Loop teaches,
+  /// scan-to-scan increment against ground truth at 1 m/s): sigma about 15 mm along the robot's
+  /// x, 2 mm across it and 0.15 mrad in yaw. The defaults keep some margin above that. A prior as
+  /// loose as the ICP (5 cm) lets every scan's ICP jitter (about 1.7 cm across the path) straight
+  /// into the estimate; one this tight filters it, and, as in the field (REFERENCE.md §5), the
+  /// estimate then follows the odometry for a few scans when the robot really drifts off.
+  double prior_longitudinal_sigma_m = 0.02;
+  double prior_lateral_sigma_m = 0.005;
+  double prior_rotation_sigma_rad = 0.002;
   /// Odometry increment model when the caller gives no covariance: sigma = fraction * distance
   /// (1% drift, REFERENCE.md §4) and rad per metre (0.01 deg/m).
   double increment_translation_sigma_fraction = 0.01;
@@ -107,6 +115,8 @@ class Localizer {
  private:
   const IcpTarget& submapTarget(mapping::SubmapId id);
   mapping::SubmapId nearestSubmap(const VertexMatch& match) const;
+  /// The per-scan prior noise (prior_*_sigma), robot frame [x, y, theta].
+  Mat3 priorCovariance() const;
   Mat3 incrementCovariance(const SE3& T_increment, const std::optional<Mat6>& given) const;
 
   const mapping::TeachMap& map_;

@@ -192,8 +192,80 @@ TEST(Localizer, DriftingTeachOdometryDoesNotBiasTheLateralError) {
     const double then = beliefRmse(s, before, old_loc, offset);
     std::printf("teach odometry drifting 2%% sideways, repeat %.2f m off: believed-minus-true lateral "
                 "RMSE %.4f m (before: %.4f m)\n", offset, now, then);
-    EXPECT_LT(now, 0.02);
+    // 0.020 / 0.023 m with the default odometry-weighted prior (0.011 m with the former
+    // 5 cm one, which follows each scan's ICP instead of the repeat odometry's 2 % noise).
+    EXPECT_LT(now, 0.03);
     EXPECT_GT(then, 1.5 * now);
+  }
+}
+
+// Believed-minus-true lateral error per localized scan of a repeat 0.2 m left of the teach whose
+// odometry is as good as the simulated radar-gyro odometry scan to scan (2 mm, 0.01 deg per step).
+std::vector<double> beliefErrors(const LocalizerConfig& config) {
+  const Scenario& s = scenario();
+  const auto truth = sim::loopPoses(60.0, 40.0, 8.0, 0.25, 0.2);
+  const sim::PlanarDrive d = sim::drive(s.scene, truth, 53, 0.002, 0.01 * kDeg);
+  std::vector<Vec2> teach_line;
+  for (const SE2& T : s.teach_drive.truth) teach_line.push_back(T.translation());
+  const mapping::TeachPath true_path(teach_line);
+  Localizer loc(s.map, config);
+  std::vector<double> errors;
+  for (std::size_t k = 0; k + 4 < d.scans.size(); ++k) {
+    const std::vector<Vec3> pts = sim::toVec3(d.scans[k]);
+    LocalizationInput in;
+    in.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
+    in.T_odom_robot = d.odometry[k].toSE3();
+    in.points_robot = pts;
+    const LocalizationResult r = loc.localize(in);
+    if (k < 8 || r.status != LocalizationResult::Status::kLocalized) continue;
+    errors.push_back(r.lateral_error_m - true_path.project(truth[k].translation()).lateral_m);
+  }
+  return errors;
+}
+
+double rms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+// RMS of the scan-to-scan change of a series.
+double jitter(const std::vector<double>& v) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k < v.size(); ++k) d.push_back(v[k] - v[k - 1]);
+  return rms(d);
+}
+
+TEST(Localizer, OdometryPriorFiltersTheIcpJitter) {
+  // The default prior adds the odometry's own scan-to-scan error (millimetres) to the propagated
+  // posterior, so each scan's ICP result is averaged with the odometry's prediction; a prior as
+  // loose as the ICP's point noise (the former 5 cm / 0.01 rad) hands every scan's ICP jitter to
+  // the estimate.
+  LocalizerConfig loose;
+  loose.prior_longitudinal_sigma_m = 0.05;
+  loose.prior_lateral_sigma_m = 0.05;
+  loose.prior_rotation_sigma_rad = 0.01;
+  const std::vector<double> tight_e = beliefErrors({});
+  const std::vector<double> loose_e = beliefErrors(loose);
+  ASSERT_GT(tight_e.size(), 600u);
+  ASSERT_GT(loose_e.size(), 600u);
+  std::printf("believed-minus-true lateral: default prior RMSE %.4f m, scan-to-scan %.4f m; loose "
+              "prior %.4f m, %.4f m\n", rms(tight_e), jitter(tight_e), rms(loose_e), jitter(loose_e));
+  // Measured: jitter 7.0 against 10.9 mm. The RMSE is larger (17.6 against 12.6 mm): this teach
+  // map was built from odometry of 1 cm and 0.1 deg noise per step, and the estimate follows the
+  // odometry across its warps for a few scans, the lag the field saw (REFERENCE.md §5).
+  EXPECT_LT(jitter(tight_e), 0.75 * jitter(loose_e));
+  EXPECT_LT(rms(tight_e), 0.03);
+}
+
+TEST(Localizer, BadPriorNamesTheKey) {
+  LocalizerConfig c;
+  c.prior_lateral_sigma_m = 0.0;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "prior_lateral_sigma_m: must be > 0");
   }
 }
 
