@@ -146,7 +146,10 @@ struct PoseBlock {
   bool empty = true;
   void flush(const GpPose<12>& pose, Eigen::Ref<Mat12> H12, Eigen::Ref<Vec12> g12) {
     if (empty) return;
-    H12.noalias() += pose.J.transpose() * (H * pose.J);
+    // Coefficient-based products: at these sizes (6 x 12 x 6) Eigen's default picks its blocked
+    // GEMM kernel, whose packing cost more than the arithmetic (5-8 % of the odometry's time).
+    const Eigen::Matrix<double, 6, 12> HJ = H.lazyProduct(pose.J);
+    H12.noalias() += pose.J.transpose().lazyProduct(HJ);
     g12.noalias() += pose.J.transpose() * g;
     H.setZero();
     g.setZero();
