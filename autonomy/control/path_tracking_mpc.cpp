@@ -238,7 +238,7 @@ MpcResult PathTrackingMpc::solve(Time stamp, const SE2& T_world_robot,
     const auto t0 = std::chrono::steady_clock::now();
     // A rebuilt algorithm starts its linear solver from scratch; a re-solve of the same NLP
     // object keeps the KKT structure it already knows (warm_start_same_structure: MUMPS and the
-    // triplet converter are not set up again; 5-10 % of a warm solve's CPU on `rtr bench mpc`).
+    // triplet converter are not set up again: 2-5 % of a warm solve's CPU on `rtr bench mpc`).
     if (mode != s.built) {
       s.setMode(mode);
       s.app->Options()->SetStringValue("warm_start_same_structure", "no");

@@ -40,14 +40,17 @@ struct LocalizerConfig {
   /// Prior covariance added per scan on top of the propagated posterior and the odometry
   /// increment (robot frame, per axis): the odometry's scan-to-scan error that the
   /// distance-proportional increment model below does not carry. Calibrated on the simulated
-  /// odometry (`rtr odometry` on `rtr dataset` recordings of the Parking and Woody Loop teaches,
-  /// scan-to-scan increment against ground truth at 1 m/s): sigma about 15 mm along the robot's
-  /// x, 2 mm across it and 0.15 mrad in yaw. The defaults keep some margin above that. A prior as
-  /// loose as the ICP (5 cm) lets every scan's ICP jitter (about 1.7 cm across the path) straight
-  /// into the estimate; one this tight filters it, and, as in the field (REFERENCE.md §5), the
-  /// estimate then follows the odometry for a few scans when the robot really drifts off.
-  double prior_longitudinal_sigma_m = 0.02;
-  double prior_lateral_sigma_m = 0.005;
+  /// radar-gyro odometry (`rtr odometry` on `rtr dataset` recordings of the teaches, scan-to-scan
+  /// increment against ground truth at 1 m/s), sigma along / across the robot's x and in yaw:
+  /// Parking Loop 15 mm / 1.8 mm / 0.15 mrad, Mars Dome Loop 28 mm / 4.0 mm (with a 1.7 mm per
+  /// scan bias to one side) / 0.16 mrad, Woody Loop 16 mm / 10.6 mm / 0.40 mrad. The defaults
+  /// cover the worst route. The published stack likewise weighs its localization prior by the
+  /// odometry's own covariance. A prior as loose as the ICP (the former 5 cm / 0.01 rad) let each
+  /// scan's ICP jitter (about 1.7 cm across the path) straight into the estimate; this one
+  /// averages it with the odometry, and, as in the field (REFERENCE.md §5), the estimate then
+  /// follows the odometry for a few scans when the robot really drifts off.
+  double prior_longitudinal_sigma_m = 0.03;
+  double prior_lateral_sigma_m = 0.01;
   double prior_rotation_sigma_rad = 0.002;
   /// Odometry increment model when the caller gives no covariance: sigma = fraction * distance
   /// (1% drift, REFERENCE.md §4) and rad per metre (0.01 deg/m).

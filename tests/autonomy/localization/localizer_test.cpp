@@ -146,69 +146,19 @@ mapping::TeachMap driftingTeach(const Scenario& s, const mapping::TeachMapConfig
   return b.release();
 }
 
-// RMSE of the lateral error the localizer believes against the true one, over a repeat `offset_m`
-// to the left of the teach (its own odometry noise only).
-double beliefRmse(const Scenario& s, const mapping::TeachMap& map, const LocalizerConfig& config,
-                  double offset_m) {
+// The lateral error the localizer believes minus the true one, per localized scan after the first
+// eight, over a repeat `offset_m` to the left of the teach localized in `map`, whose odometry has
+// `sigma_xy_m` and `sigma_yaw_rad` of noise per 0.25 m step.
+std::vector<double> beliefErrors(const mapping::TeachMap& map, const LocalizerConfig& config,
+                                 double offset_m, std::uint64_t seed, double sigma_xy_m,
+                                 double sigma_yaw_rad) {
+  const Scenario& s = scenario();
   const auto truth = sim::loopPoses(60.0, 40.0, 8.0, 0.25, offset_m);
-  const sim::PlanarDrive d = sim::drive(s.scene, truth, 47, 0.005, 0.02 * kDeg);
+  const sim::PlanarDrive d = sim::drive(s.scene, truth, seed, sigma_xy_m, sigma_yaw_rad);
   std::vector<Vec2> teach_line;
   for (const SE2& T : s.teach_drive.truth) teach_line.push_back(T.translation());
   const mapping::TeachPath true_path(teach_line);
   Localizer loc(map, config);
-  double se = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k + 4 < d.scans.size(); ++k) {
-    const std::vector<Vec3> pts = sim::toVec3(d.scans[k]);
-    LocalizationInput in;
-    in.stamp = Time::fromMillis(250 * static_cast<std::int64_t>(k));
-    in.T_odom_robot = d.odometry[k].toSE3();
-    in.points_robot = pts;
-    const LocalizationResult r = loc.localize(in);
-    if (k < 8 || r.status != LocalizationResult::Status::kLocalized) continue;
-    se += std::pow(r.lateral_error_m - true_path.project(truth[k].translation()).lateral_m, 2);
-    ++n;
-  }
-  EXPECT_GT(n, 600);
-  return std::sqrt(se / n);
-}
-
-TEST(Localizer, DriftingTeachOdometryDoesNotBiasTheLateralError) {
-  // The closed loop drove 5-10 cm to one side of the taught path because the localization was
-  // biased by the teach odometry's sideways drift, through two paths: submaps copied from the
-  // sliding map hold surfaces where the odometry placed them when it first saw them (up to tens
-  // of metres of drift earlier), and the pose relative to the closest vertex went through up to
-  // 1.5 m of teach odometry from the submap's vertex.
-  const Scenario& s = scenario();
-  mapping::TeachMapConfig old_map;
-  old_map.submap_source = mapping::TeachMapConfig::SubmapSource::kSlidingMap;
-  LocalizerConfig old_loc;
-  old_loc.nearest_submap = false;
-  old_loc.icp.surface_radius_m = 0.0;
-  const mapping::TeachMap fixed = driftingTeach(s, {});
-  const mapping::TeachMap before = driftingTeach(s, old_map);
-  for (const double offset : {0.0, 0.35}) {
-    const double now = beliefRmse(s, fixed, {}, offset);
-    const double then = beliefRmse(s, before, old_loc, offset);
-    std::printf("teach odometry drifting 2%% sideways, repeat %.2f m off: believed-minus-true lateral "
-                "RMSE %.4f m (before: %.4f m)\n", offset, now, then);
-    // 0.020 / 0.023 m with the default odometry-weighted prior (0.011 m with the former
-    // 5 cm one, which follows each scan's ICP instead of the repeat odometry's 2 % noise).
-    EXPECT_LT(now, 0.03);
-    EXPECT_GT(then, 1.5 * now);
-  }
-}
-
-// Believed-minus-true lateral error per localized scan of a repeat 0.2 m left of the teach whose
-// odometry is as good as the simulated radar-gyro odometry scan to scan (2 mm, 0.01 deg per step).
-std::vector<double> beliefErrors(const LocalizerConfig& config) {
-  const Scenario& s = scenario();
-  const auto truth = sim::loopPoses(60.0, 40.0, 8.0, 0.25, 0.2);
-  const sim::PlanarDrive d = sim::drive(s.scene, truth, 53, 0.002, 0.01 * kDeg);
-  std::vector<Vec2> teach_line;
-  for (const SE2& T : s.teach_drive.truth) teach_line.push_back(T.translation());
-  const mapping::TeachPath true_path(teach_line);
-  Localizer loc(s.map, config);
   std::vector<double> errors;
   for (std::size_t k = 0; k + 4 < d.scans.size(); ++k) {
     const std::vector<Vec3> pts = sim::toVec3(d.scans[k]);
@@ -236,24 +186,61 @@ double jitter(const std::vector<double>& v) {
   return rms(d);
 }
 
+// RMSE of the believed lateral error against the true one (repeat odometry: 5 mm, 0.02 deg/step).
+double beliefRmse(const mapping::TeachMap& map, const LocalizerConfig& config, double offset_m) {
+  const std::vector<double> e = beliefErrors(map, config, offset_m, 47, 0.005, 0.02 * kDeg);
+  EXPECT_GT(e.size(), 600u);
+  return rms(e);
+}
+
+TEST(Localizer, DriftingTeachOdometryDoesNotBiasTheLateralError) {
+  // The closed loop drove 5-10 cm to one side of the taught path because the localization was
+  // biased by the teach odometry's sideways drift, through two paths: submaps copied from the
+  // sliding map hold surfaces where the odometry placed them when it first saw them (up to tens
+  // of metres of drift earlier), and the pose relative to the closest vertex went through up to
+  // 1.5 m of teach odometry from the submap's vertex.
+  const Scenario& s = scenario();
+  mapping::TeachMapConfig old_map;
+  old_map.submap_source = mapping::TeachMapConfig::SubmapSource::kSlidingMap;
+  LocalizerConfig old_loc;
+  old_loc.nearest_submap = false;
+  old_loc.icp.surface_radius_m = 0.0;
+  const mapping::TeachMap fixed = driftingTeach(s, {});
+  const mapping::TeachMap before = driftingTeach(s, old_map);
+  for (const double offset : {0.0, 0.35}) {
+    const double now = beliefRmse(fixed, {}, offset);
+    const double then = beliefRmse(before, old_loc, offset);
+    std::printf("teach odometry drifting 2%% sideways, repeat %.2f m off: believed-minus-true lateral "
+                "RMSE %.4f m (before: %.4f m)\n", offset, now, then);
+    // 0.012 / 0.014 m with the default odometry-weighted prior (0.011 m with the former 5 cm
+    // one, which follows each scan's ICP rather than this repeat odometry's 2 % noise).
+    EXPECT_LT(now, 0.02);
+    EXPECT_GT(then, 1.5 * now);
+  }
+}
+
 TEST(Localizer, OdometryPriorFiltersTheIcpJitter) {
-  // The default prior adds the odometry's own scan-to-scan error (millimetres) to the propagated
-  // posterior, so each scan's ICP result is averaged with the odometry's prediction; a prior as
-  // loose as the ICP's point noise (the former 5 cm / 0.01 rad) hands every scan's ICP jitter to
-  // the estimate.
+  // The default prior adds about the odometry's own scan-to-scan error (1 cm across) to the
+  // propagated posterior, so each scan's ICP result is averaged with the odometry's prediction; a
+  // prior as loose as the ICP's point noise (the former 5 cm / 0.01 rad) hands every scan's ICP
+  // jitter to the estimate.
   LocalizerConfig loose;
   loose.prior_longitudinal_sigma_m = 0.05;
   loose.prior_lateral_sigma_m = 0.05;
   loose.prior_rotation_sigma_rad = 0.01;
-  const std::vector<double> tight_e = beliefErrors({});
-  const std::vector<double> loose_e = beliefErrors(loose);
+  // A repeat 0.2 m off whose odometry is as good as the simulated one scan to scan (2 mm,
+  // 0.01 deg per step).
+  const mapping::TeachMap& map = scenario().map;
+  const std::vector<double> tight_e = beliefErrors(map, {}, 0.2, 53, 0.002, 0.01 * kDeg);
+  const std::vector<double> loose_e = beliefErrors(map, loose, 0.2, 53, 0.002, 0.01 * kDeg);
   ASSERT_GT(tight_e.size(), 600u);
   ASSERT_GT(loose_e.size(), 600u);
-  std::printf("believed-minus-true lateral: default prior RMSE %.4f m, scan-to-scan %.4f m; loose "
-              "prior %.4f m, %.4f m\n", rms(tight_e), jitter(tight_e), rms(loose_e), jitter(loose_e));
-  // Measured: jitter 7.0 against 10.9 mm. The RMSE is larger (17.6 against 12.6 mm): this teach
-  // map was built from odometry of 1 cm and 0.1 deg noise per step, and the estimate follows the
-  // odometry across its warps for a few scans, the lag the field saw (REFERENCE.md §5).
+  std::printf("believed-minus-true lateral: default prior RMSE %.4f m, scan-to-scan %.4f m; "
+              "loose prior %.4f m, %.4f m\n",
+              rms(tight_e), jitter(tight_e), rms(loose_e), jitter(loose_e));
+  // Measured: jitter 7.2 against 10.9 mm. The RMSE is a little larger (13.6 against 12.6 mm):
+  // this teach map was built from odometry of 1 cm and 0.1 deg noise per step, and the estimate
+  // follows the odometry across its warps for a few scans, the lag the field saw (REFERENCE.md §5).
   EXPECT_LT(jitter(tight_e), 0.75 * jitter(loose_e));
   EXPECT_LT(rms(tight_e), 0.03);
 }
