@@ -23,7 +23,6 @@ std::mutex& ipoptMutex() {
 
 enum class StartMode { kNone, kCold, kWarm };
 
-
 }  // namespace
 
 std::string_view toString(MpcStatus status) {
@@ -236,16 +235,18 @@ MpcResult PathTrackingMpc::solve(Time stamp, const SE2& T_world_robot,
     std::lock_guard<std::mutex> lock(ipoptMutex());
     const double cpu0 = 1e3 * threadCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
-    // A rebuilt algorithm starts its linear solver from scratch; a re-solve of the same NLP
-    // object keeps the KKT structure it already knows (warm_start_same_structure: MUMPS and the
-    // triplet converter are not set up again: 2-5 % of a warm solve's CPU on `rtr bench mpc`).
+    // A rebuilt algorithm starts its linear solver from scratch; the re-solves that follow of the
+    // same NLP object keep the KKT structure it already knows (warm_start_same_structure: MUMPS
+    // and the triplet converter are not set up again: 2-5 % of a warm solve's CPU on
+    // `rtr bench mpc`). The option is set once per rebuild, not per solve.
     if (mode != s.built) {
       s.setMode(mode);
-      s.app->Options()->SetStringValue("warm_start_same_structure", "no");
+      Ipopt::OptionsList& o = *s.app->Options();
+      o.SetStringValue("warm_start_same_structure", "no");
       rc = s.app->OptimizeTNLP(s.nlp);
+      o.SetStringValue("warm_start_same_structure", "yes");
       s.built = mode;
     } else {
-      s.app->Options()->SetStringValue("warm_start_same_structure", "yes");
       rc = s.app->ReOptimizeTNLP(s.nlp);
     }
     const auto t1 = std::chrono::steady_clock::now();

@@ -21,7 +21,6 @@
 namespace rtr::cli {
 namespace {
 
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
