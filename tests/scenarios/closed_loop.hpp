@@ -12,6 +12,7 @@
 
 #include "sim/scenario.hpp"
 #include "sim/session.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace rtr::sim::test {
 namespace fs = std::filesystem;
@@ -19,9 +20,8 @@ namespace fs = std::filesystem;
 inline const fs::path kRepo = RTR_SOURCE_DIR;
 
 inline fs::path scratch(const std::string& name) {
-  // Per process: other checkouts on the machine run the same test at the same time.
-  const fs::path dir =
-      fs::path(testing::TempDir()) / ("rtr_closed_loop_test_" + std::to_string(::getpid())) / name;
+  // Under the per-process scratch root: removed when every test passed, kept otherwise.
+  const fs::path dir = rtr::test::scratchRoot() / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;

@@ -14,6 +14,7 @@
 
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/navigation/navigator.hpp"
+#include "tests/scratch_dir.hpp"
 #include "tools/eval/synthetic_scene.hpp"
 
 namespace rtr::navigation {
@@ -34,8 +35,7 @@ const eval::SyntheticScene& scene() {
 }
 
 std::filesystem::path tempMap(const std::string& name) {
-  const auto dir = std::filesystem::path(testing::TempDir()) /
-                   ("rtr_navigation_test_" + std::to_string(::getpid()));
+  const auto dir = rtr::test::scratchRoot() / "maps";
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::filesystem::remove(p);

@@ -12,15 +12,12 @@
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/common/messages.hpp"
 #include "autonomy/common/random.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace rtr::sensors::test {
 
 inline std::filesystem::path scratchDir(const std::string& name) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("rtr_radar_io_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return rtr::test::freshScratchDir("radar_io_" + name);
 }
 
 /// The shared data folder: ../shared beside the repository, or $RTR_SHARED_DIR when the

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "autonomy/common/config_error.hpp"
+#include "tests/scratch_dir.hpp"
 #include "tools/sweep/sweep_runner.hpp"
 
 namespace rtr::sweep {
@@ -18,9 +19,8 @@ const std::string kFile = std::string(RTR_SOURCE_DIR) + "/scenarios/sweeps/test_
 class SweepMergeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("rtr_sweep_merge_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
+    dir_ = rtr::test::freshScratchDir(std::string("sweep_merge_") +
+                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     // 3 parameter sets x 2 seeds.
     plan_ = parseSweepPlan("scenarios: [../ci/short_repeat.yaml]\nseeds: [1, 2]\ngrid:\n"
                            "  autonomy.detector.bfar_b: [250, 316, 400]\n",

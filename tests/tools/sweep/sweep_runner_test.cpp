@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "autonomy/common/config_error.hpp"
+#include "tests/scratch_dir.hpp"
 #include "tools/sweep/sweep_plan.hpp"
 
 namespace rtr::sweep {
@@ -51,10 +52,8 @@ mv "$out.partial-$$" "$out"
 class SweepRunnerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("rtr_sweep_runner_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = rtr::test::freshScratchDir(std::string("sweep_runner_") +
+                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fake_ = dir_ / "fake_rtr.sh";
     std::ofstream(fake_) << kFakeRtr;
     fs::permissions(fake_, fs::perms::owner_all);
