@@ -112,7 +112,7 @@ void Navigator::resumeRepeat() {
   if (status_.state != NavigatorState::kHalted || !repeat_map_) return;
   // Restart the localizer at the vertex closest to the current estimate: the latest localization
   // (it kept running while the robot was driven back) chained with the odometry since.
-  applyReadyLocalizations(last_message_);
+  applyReadyScans(last_message_);
   // Later scans' localizations started before this reset, as they would have run inside
   // onRadar() without the background thread: they finish first, and are applied when ready.
   finishLocalizations();
@@ -152,18 +152,21 @@ const mapping::TeachMap* Navigator::map() const {
   return repeat_map_.get();
 }
 
-std::vector<Vec3> Navigator::robotFramePoints(const PointCloud& radar_points, Time stamp) const {
+std::vector<Vec3> Navigator::robotFramePoints(const PointCloud& radar_points,
+                                              const SE3& T_robot_radar,
+                                              const odometry::ScanSolution& solution) {
   // Motion compensation: each point moved from its azimuth's robot pose to the scan stamp's.
   std::vector<Vec3> out;
   out.reserve(radar_points.points.size());
-  const SE3 T_robot_world = odometry_->T_world_robot(stamp).inverse();
-  const SE3& T_robot_radar = config_.odometry.T_robot_radar;
+  const odometry::ScanJob& job = solution.job;
+  const odometry::ScanTrajectory trajectory(solution.estimate, job.first ? nullptr : &job.previous);
+  const SE3 T_robot_world = solution.estimate.T_world_robot.inverse();
   // The points of one azimuth share its stamp (and come together): one pose per azimuth.
   std::optional<Time> last_stamp;
   SE3 T;
   for (const Point& p : radar_points.points) {
     if (!last_stamp || p.stamp != *last_stamp) {
-      T = T_robot_world * odometry_->T_world_robot(p.stamp) * T_robot_radar;
+      T = T_robot_world * trajectory.poseAt(p.stamp).T_world_robot * T_robot_radar;
       last_stamp = p.stamp;
     }
     out.push_back(T.rotation().matrix() * p.xyz + T.translation());
@@ -187,69 +190,90 @@ void Navigator::onRadar(const RadarScan& scan) {
     return;
   }
   last_points_ = extractor_.extract(scan);
-  const PointCloud& points = last_points_;
-  const odometry::OdometryResult odo = odometry_->onRadar(points, scan.stamp);
+  if (status_.state == NavigatorState::kTeach) {
+    onTeachScan(last_points_);
+  } else {
+    // Repeat (and halted: keep localizing so the estimate stays current for the pilot's return).
+    onRepeatScan(scan);
+  }
+}
+
+void Navigator::onTeachScan(const PointCloud& points) {
+  const odometry::ScanSolution solution =
+      odometry_->solveScan(odometry_->prepareScan(points, points.stamp));
+  const odometry::OdometryResult odo = odometry_->applyScan(solution);
   status_.last_odometry = odo;
   if (odo.status == odometry::OdometryStatus::kOutOfOrder) return;
   if (!odo.accepted()) ++status_.odometry_failures;
-
-  if (status_.state == NavigatorState::kTeach) {
-    const std::vector<Vec3> map_points = odometry_->map().points();
-    // A rejected scan's pose is the odometry's prior: its points are not placed well enough for
-    // a submap (the sliding map skips them too).
-    const std::vector<Vec3> scan_points =
-        odo.accepted() ? robotFramePoints(points, scan.stamp) : std::vector<Vec3>{};
-    mapping::OdometryFrame frame;
-    frame.stamp = scan.stamp;
-    frame.T_world_robot = odo.T_world_robot;
-    frame.scan_points_robot = scan_points;
-    frame.map_points_world = map_points;
-    const mapping::TeachUpdate update = builder_->add(frame);
-    if (update.vertex_added) writer_->appendVertex(builder_->map(), update.vertex);
-    status_.map_vertices = static_cast<int>(writer_->verticesWritten());
-    return;
-  }
-
-  // Repeat (and halted: keep localizing so the estimate stays current for the pilot's return).
-  localization::LocalizationInput input;
-  input.stamp = scan.stamp;
-  input.T_odom_robot = odo.T_world_robot;
-  const Time delivered =
-      scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
-  // The job owns the points (the input only views them).
-  auto localize = [localizer = localizer_.get(), input,
-                   xyz = robotFramePoints(points, scan.stamp)]() mutable {
-    input.points_robot = xyz;
-    return localizer->localize(input);
-  };
-  std::future<localization::LocalizationResult> result;
-  if (localization_worker_) {
-    result = localization_worker_->submit(std::move(localize));
-  } else {
-    std::promise<localization::LocalizationResult> done;
-    done.set_value(localize());
-    result = done.get_future();
-  }
-  pending_.push_back({delivered + config_.localization_latency, std::move(result),
-                      odo.T_world_robot});
+  const std::vector<Vec3> map_points = odometry_->map().points();
+  // A rejected scan's pose is the odometry's prior: its points are not placed well enough for
+  // a submap (the sliding map skips them too).
+  const std::vector<Vec3> scan_points =
+      odo.accepted() ? robotFramePoints(points, config_.odometry.T_robot_radar, solution)
+                     : std::vector<Vec3>{};
+  mapping::OdometryFrame frame;  // views of the two vectors above
+  frame.stamp = points.stamp;
+  frame.T_world_robot = odo.T_world_robot;
+  frame.scan_points_robot = scan_points;
+  frame.map_points_world = map_points;
+  const mapping::TeachUpdate update = builder_->add(frame);
+  if (update.vertex_added) writer_->appendVertex(builder_->map(), update.vertex);
+  status_.map_vertices = static_cast<int>(writer_->verticesWritten());
 }
 
-void Navigator::applyReadyLocalizations(Time t) {
-  while (!pending_.empty() && pending_.front().ready <= t) {
-    PendingLocalization& p = pending_.front();
-    const localization::LocalizationResult result = p.result.get();
+void Navigator::onRepeatScan(const RadarScan& scan) {
+  // One scan at a time in the odometry: the previous scan's result is used now at the latest.
+  applyReadyScans(last_message_, true);
+  const Time delivered =
+      scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
+  // The job owns its inputs; it reads the odometry's map, which only applyScan() changes, and
+  // the localizer, which only jobs use.
+  auto process = [odometry = odometry_.get(), localizer = localizer_.get(),
+                  T_robot_radar = config_.odometry.T_robot_radar,
+                  job = odometry_->prepareScan(last_points_, scan.stamp)]() mutable {
+    ScanOutcome out;
+    out.odometry = odometry->solveScan(std::move(job));
+    if (out.odometry.result.status == odometry::OdometryStatus::kOutOfOrder) return out;
+    const std::vector<Vec3> xyz =
+        robotFramePoints(out.odometry.job.cloud, T_robot_radar, out.odometry);
+    localization::LocalizationInput input;
+    input.stamp = out.odometry.job.stamp;
+    input.T_odom_robot = out.odometry.estimate.T_world_robot;
+    input.points_robot = xyz;
+    out.localization = localizer->localize(input);
+    return out;
+  };
+  std::future<ScanOutcome> outcome;
+  if (localization_worker_) {
+    outcome = localization_worker_->submit(std::move(process));
+  } else {
+    std::promise<ScanOutcome> done;
+    done.set_value(process());
+    outcome = done.get_future();
+  }
+  pending_.push_back({delivered + config_.localization_latency, std::move(outcome)});
+}
+
+void Navigator::applyReadyScans(Time t, bool all) {
+  while (!pending_.empty() && (all || pending_.front().ready <= t)) {
+    ScanOutcome outcome = pending_.front().outcome.get();
+    pending_.pop_front();
+    const odometry::OdometryResult odo = odometry_->applyScan(outcome.odometry);
+    status_.last_odometry = odo;
+    if (!outcome.localization) continue;  // the odometry ignored the scan (out of order)
+    if (!odo.accepted()) ++status_.odometry_failures;
+    const localization::LocalizationResult& result = *outcome.localization;
     if (result.status != localization::LocalizationResult::Status::kLocalized) {
       ++status_.localization_failures;
     }
     status_.last_localization = result;
     // The prior-only estimate of a poor match is still the best one (the odometry chained).
     T_teach_robot_loc_ = result.T_world_robot;
-    T_odom_robot_loc_ = p.T_odom_robot;
+    T_odom_robot_loc_ = odo.T_world_robot;
     if (result.status == localization::LocalizationResult::Status::kLost &&
         status_.state == NavigatorState::kRepeat) {
       halt(HaltReason::kLocalizationLost);
     }
-    pending_.pop_front();
   }
 }
 
@@ -269,7 +293,7 @@ void Navigator::halt(HaltReason reason) {
 
 void Navigator::update(Time t) {
   if (status_.state == NavigatorState::kRepeat || status_.state == NavigatorState::kHalted) {
-    applyReadyLocalizations(t);
+    applyReadyScans(t);
   }
 }
 

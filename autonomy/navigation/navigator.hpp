@@ -22,9 +22,11 @@
 //            it as an intervention. resumeRepeat() (after the robot was brought back) re-enters
 //            kRepeat at the closest vertex; stop() returns to kIdle.
 //
-// Compute latency is modelled, never measured: a scan's localization result becomes usable
-// `localization_latency` after the scan's last azimuth (the time the driver delivered it), so a
-// command before then still chains from the previous localization. Solve times reported by the
+// Compute latency is modelled, never measured: in a repeat, a scan's odometry and localization
+// results become usable `localization_latency` after the scan's last azimuth (the time the driver
+// delivered it), or when the next scan arrives if that is sooner; a command before then still
+// chains from the previous scan's state, extrapolated by the gyro. Both run on a background
+// thread meanwhile (background_localization), with the same results as inline. Solve times reported by the
 // MPC are for reporting only. Nothing here reads a clock; same messages -> identical commands.
 // Map-file errors throw mapping::MapStoreError from startTeach/startRepeat (not per message).
 #include <deque>
@@ -56,13 +58,14 @@ struct NavigatorConfig {
   /// Control period (REFERENCE.md §1.5: the MPC runs at 10 Hz). command() calls closer than this
   /// to the last solve repeat the last command.
   Time control_period = Time::fromMillis(100);
-  /// Modelled time from a scan's delivery (last azimuth) to its localization result (extraction,
-  /// odometry and localization ICP): 100 ms, a conservative bound for the published stack's
-  /// per-scan processing on a laptop CPU at 4 Hz (the scan period is 250 ms).
+  /// Modelled time from a repeat scan's delivery (last azimuth) to its odometry and localization
+  /// results (extraction, odometry and localization ICP): 100 ms, a conservative bound for the
+  /// published stack's per-scan processing on a laptop CPU at 4 Hz (the scan period is 250 ms).
+  /// In a teach the odometry is used at once (nothing is driven from it).
   Time localization_latency = Time::fromMillis(100);
-  /// Runs each repeat scan's localization on a background thread while the caller goes on (the
-  /// result is used only once localization_latency has passed, so the results are the same
-  /// either way; false runs it inside onRadar()).
+  /// Runs each repeat scan's odometry ICP and localization on a background thread while the
+  /// caller goes on (the results are used only once localization_latency has passed, so they are
+  /// the same either way; false runs them inside onRadar()).
   bool background_localization = true;
   /// The repeat ends when the robot's projection is this close to the path end (m).
   double goal_tolerance_m = 0.15;
@@ -149,15 +152,26 @@ class Navigator {
   static control::TeachPath controlPathOf(const mapping::TeachMap& map);
 
  private:
-  struct PendingLocalization {
-    Time ready;
-    std::future<localization::LocalizationResult> result;  // computed, or being computed
-    SE3 T_odom_robot;  // odometry pose at the localized scan's stamp
+  /// What the background worker makes of one repeat scan: the odometry's solution and, unless
+  /// the odometry ignored the scan, its localization.
+  struct ScanOutcome {
+    odometry::ScanSolution odometry;
+    std::optional<localization::LocalizationResult> localization;
   };
-  /// The points of a scan in the robot frame at `stamp`, motion-compensated with the odometry.
-  std::vector<Vec3> robotFramePoints(const PointCloud& radar_points, Time stamp) const;
-  void applyReadyLocalizations(Time t);
-  /// Waits until no localization is running (before the localizer is reset or destroyed).
+  struct PendingScan {
+    Time ready;
+    std::future<ScanOutcome> outcome;  // computed, or being computed
+  };
+  /// The points of a scan in the robot frame at the scan's stamp, each moved from its azimuth's
+  /// pose on the trajectory the odometry solved (the same motion compensation as its map).
+  static std::vector<Vec3> robotFramePoints(const PointCloud& radar_points,
+                                            const SE3& T_robot_radar,
+                                            const odometry::ScanSolution& solution);
+  void onTeachScan(const PointCloud& points);
+  void onRepeatScan(const RadarScan& scan);
+  /// Applies the odometry and localization of the pending scans ready by t (all with `all`).
+  void applyReadyScans(Time t, bool all = false);
+  /// Waits until no scan is being processed (before the localizer is reset or destroyed).
   void finishLocalizations();
   void halt(HaltReason reason);
 
@@ -170,7 +184,7 @@ class Navigator {
   std::unique_ptr<localization::Localizer> localizer_;
   std::unique_ptr<control::PathTrackingMpc> mpc_;
   control::TeachPath control_path_;
-  std::deque<PendingLocalization> pending_;
+  std::deque<PendingScan> pending_;
   // The localization the MPC chains from (teach frame) and the odometry pose at its stamp.
   std::optional<SE3> T_teach_robot_loc_;
   SE3 T_odom_robot_loc_;

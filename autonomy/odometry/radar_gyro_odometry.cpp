@@ -119,140 +119,172 @@ SE3 RadarGyroOdometry::T_world_robot(Time t) const {
 }
 
 OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_stamp) {
-  OdometryResult result;
-  result.stamp = scan_stamp;
-  if (!chain_.empty() && scan_stamp <= scan_history_.back().stamp) {
-    result.status = OdometryStatus::kOutOfOrder;
-    result.T_world_robot = T_world_robot(scan_stamp);
-    result.velocity = velocity();
-    return result;
-  }
+  return applyScan(solveScan(prepareScan(cloud, scan_stamp)));
+}
 
+IcpPriors RadarGyroOdometry::gyroPriors(const PointCloud& cloud, const TrajectoryState& previous,
+                                        Time scan_stamp) const {
+  IcpPriors priors;
+  priors.qc = config_.qc;
+  if (!config_.use_gyro) return priors;
+  const Time max_gap = Time::fromSeconds(config_.max_gyro_gap_s);
+  priors.gyro_dpsi_rad =
+      integrateYaw(gyro_, previous.stamp, scan_stamp, config_.C_robot_gyro, max_gap);
+  priors.gyro_variance_rad2 = config_.gyro_variance_rad2;
+  if (config_.gyro_rate_in_scan && !cloud.points.empty()) {
+    // The mean rate over the window the scan spans symmetrically about its stamp: the rate
+    // at the stamp when the rate changes linearly (the WNOA model).
+    Time first = cloud.points.front().stamp, last = first;
+    for (const Point& p : cloud.points) {
+      first = std::min(first, p.stamp);
+      last = std::max(last, p.stamp);
+    }
+    const Time half = std::min(scan_stamp - first, last - scan_stamp);
+    if (half > Time{}) {
+      const auto dpsi = integrateYaw(gyro_, scan_stamp - half, scan_stamp + half,
+                                     config_.C_robot_gyro, max_gap);
+      if (dpsi) priors.gyro_rate_radps = *dpsi / (2.0 * half.seconds());
+      priors.gyro_rate_variance = config_.gyro_rate_variance;
+    }
+  }
+  if (config_.estimate_gyro_bias && (priors.gyro_dpsi_rad || priors.gyro_rate_radps)) {
+    const double dt = (scan_stamp - previous.stamp).seconds();
+    const double walk = config_.gyro_bias_walk_radps_per_sqrt_s;
+    priors.gyro_bias = GyroBiasPrior{bias_, bias_variance_ + walk * walk * dt};
+  } else if (priors.gyro_dpsi_rad) {
+    *priors.gyro_dpsi_rad -= bias_ * (scan_stamp - previous.stamp).seconds();
+  }
+  if (!priors.gyro_bias && priors.gyro_rate_radps) *priors.gyro_rate_radps -= bias_;
+  return priors;
+}
+
+ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp) const {
+  ScanJob job;
+  job.stamp = scan_stamp;
+  job.first = chain_.empty();
+  if (!job.first && scan_stamp <= scan_history_.back().stamp) {
+    job.out_of_order = true;
+    return job;
+  }
+  job.cloud = cloud;
+  // The prior: the gyro chain (or constant velocity) from the last scan state to this stamp.
+  job.guess = TrajectoryState{scan_stamp, SE3(), Vec6::Zero()};
+  if (job.first) {
+    if (config_.use_gyro && !gyro_.empty() && gyro_.back().stamp <= scan_stamp) {
+      // The first scan's velocity is unknown but its yaw rate is measured: starting while
+      // turning then does not shear the first map.
+      job.guess.w_robot(5) = correctedRate(gyro_.back());
+    }
+    return job;
+  }
+  job.previous = scan_history_.back();
+  TrajectoryState x = job.previous;
+  if (config_.use_gyro) {
+    for (const GyroSample& s : gyro_) {
+      if (s.stamp > job.previous.stamp && s.stamp <= scan_stamp) x = gyroExtrapolate(x, s);
+    }
+  }
+  job.guess = extrapolateState(x, scan_stamp);
+  job.priors = gyroPriors(cloud, job.previous, scan_stamp);
+  // A voxel of the first scans cannot have been observed more often than the map has scans.
+  job.persistence = std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
+  return job;
+}
+
+namespace {
+OdometryStatus statusOf(IcpStatus s) {
+  switch (s) {
+    case IcpStatus::kConverged: return OdometryStatus::kConverged;
+    case IcpStatus::kMaxIterations: return OdometryStatus::kMaxIterations;
+    case IcpStatus::kTooFewMatches: return OdometryStatus::kTooFewMatches;
+    case IcpStatus::kDiverged: return OdometryStatus::kDiverged;
+  }
+  return OdometryStatus::kDiverged;
+}
+}  // namespace
+
+ScanSolution RadarGyroOdometry::solveScan(ScanJob job) const {
+  ScanSolution out;
+  out.result.stamp = job.stamp;
+  out.estimate = job.guess;
+  if (job.out_of_order) {
+    out.result.status = OdometryStatus::kOutOfOrder;
+    out.job = std::move(job);
+    return out;
+  }
   // Points into the robot frame, thinned (first point per voxel, scan order kept).
-  std::vector<Vec3> p_robot;
-  p_robot.reserve(cloud.points.size());
-  for (const Point& p : cloud.points) p_robot.push_back(config_.T_robot_radar * p.xyz);
-  std::vector<IcpPoint> points;
+  const PointCloud& cloud = job.cloud;
+  std::vector<IcpPoint>& points = out.points;
   if (config_.scan_voxel_m > 0.0) {
     std::vector<Vec3> p_radar;
     p_radar.reserve(cloud.points.size());
     for (const Point& p : cloud.points) p_radar.push_back(p.xyz);
     for (int i : voxelDownsample(p_radar, config_.scan_voxel_m)) {
-      points.push_back({p_robot[i], cloud.points[i].stamp});
+      points.push_back({config_.T_robot_radar * cloud.points[i].xyz, cloud.points[i].stamp});
     }
   } else {
-    for (std::size_t i = 0; i < p_robot.size(); ++i)
-      points.push_back({p_robot[i], cloud.points[i].stamp});
+    points.reserve(cloud.points.size());
+    for (const Point& p : cloud.points) points.push_back({config_.T_robot_radar * p.xyz, p.stamp});
   }
-  result.num_points = static_cast<int>(points.size());
+  out.result.num_points = static_cast<int>(points.size());
+  const bool enough = static_cast<int>(points.size()) >= config_.icp.min_matched_points;
 
-  const bool first = chain_.empty();
-  const TrajectoryState* previous = first ? nullptr : &scan_history_.back();
-  // The prior: the gyro chain (or constant velocity) from the last scan state to this stamp.
-  TrajectoryState guess{scan_stamp, SE3(), Vec6::Zero()};
-  if (first && config_.use_gyro && !gyro_.empty() && gyro_.back().stamp <= scan_stamp) {
-    // The first scan's velocity is unknown but its yaw rate is measured: starting while turning
-    // then does not shear the first map.
-    guess.w_robot(5) = correctedRate(gyro_.back());
-  }
-  if (!first) {
-    rebuildChain(*previous, scan_stamp);
-    guess = extrapolateState(chain_.back(), scan_stamp);
-  }
-
-  TrajectoryState estimate = guess;
-  if (first) {
-    result.status = static_cast<int>(points.size()) >= config_.icp.min_matched_points
-                        ? OdometryStatus::kInitialized
-                        : OdometryStatus::kTooFewPoints;
-  } else if (static_cast<int>(points.size()) < config_.icp.min_matched_points) {
-    result.status = OdometryStatus::kTooFewPoints;
+  if (job.first) {
+    out.result.status = enough ? OdometryStatus::kInitialized : OdometryStatus::kTooFewPoints;
+  } else if (!enough) {
+    out.result.status = OdometryStatus::kTooFewPoints;
   } else if (map_.empty()) {
     // Every voxel expired (a run of rejected scans): restart the map at the prior.
-    result.status = OdometryStatus::kInitialized;
+    out.result.status = OdometryStatus::kInitialized;
   } else {
-    IcpPriors priors;
-    priors.previous = previous;
-    priors.qc = config_.qc;
-    if (config_.use_gyro) {
-      const Time max_gap = Time::fromSeconds(config_.max_gyro_gap_s);
-      priors.gyro_dpsi_rad =
-          integrateYaw(gyro_, previous->stamp, scan_stamp, config_.C_robot_gyro, max_gap);
-      priors.gyro_variance_rad2 = config_.gyro_variance_rad2;
-      if (config_.gyro_rate_in_scan && !cloud.points.empty()) {
-        // The mean rate over the window the scan spans symmetrically about its stamp: the rate
-        // at the stamp when the rate changes linearly (the WNOA model).
-        Time first = cloud.points.front().stamp, last = first;
-        for (const Point& p : cloud.points) {
-          first = std::min(first, p.stamp);
-          last = std::max(last, p.stamp);
-        }
-        const Time half = std::min(scan_stamp - first, last - scan_stamp);
-        if (half > Time{}) {
-          const auto dpsi = integrateYaw(gyro_, scan_stamp - half, scan_stamp + half,
-                                         config_.C_robot_gyro, max_gap);
-          if (dpsi) priors.gyro_rate_radps = *dpsi / (2.0 * half.seconds());
-          priors.gyro_rate_variance = config_.gyro_rate_variance;
-        }
-      }
-      if (config_.estimate_gyro_bias && (priors.gyro_dpsi_rad || priors.gyro_rate_radps)) {
-        const double dt = (scan_stamp - previous->stamp).seconds();
-        const double walk = config_.gyro_bias_walk_radps_per_sqrt_s;
-        priors.gyro_bias = GyroBiasPrior{bias_, bias_variance_ + walk * walk * dt};
-      } else if (priors.gyro_dpsi_rad) {
-        *priors.gyro_dpsi_rad -= bias_ * (scan_stamp - previous->stamp).seconds();
-      }
-      if (!priors.gyro_bias && priors.gyro_rate_radps) *priors.gyro_rate_radps -= bias_;
-    }
-    result.gyro_used = priors.gyro_dpsi_rad.has_value();
-    // A voxel of the first scans cannot have been observed more often than the map has scans.
-    const double persistence =
-        std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
+    job.priors.previous = &job.previous;
+    out.result.gyro_used = job.priors.gyro_dpsi_rad.has_value();
     const IcpMap icp_map(map_.points(), config_.icp.line_radius_m, config_.icp.line_eigen_ratio,
-                         map_.moments(), persistence);
-    const IcpResult icp = solveIcp(points, icp_map, guess, priors, config_.icp);
-    result.iterations = icp.iterations;
-    result.matched_ratio = icp.matched_ratio;
-    result.cost = icp.cost;
-    switch (icp.status) {
-      case IcpStatus::kConverged:
-        result.status = OdometryStatus::kConverged;
-        break;
-      case IcpStatus::kMaxIterations:
-        result.status = OdometryStatus::kMaxIterations;
-        break;
-      case IcpStatus::kTooFewMatches:
-        result.status = OdometryStatus::kTooFewMatches;
-        break;
-      case IcpStatus::kDiverged:
-        result.status = OdometryStatus::kDiverged;
-        break;
-    }
+                         map_.moments(), job.persistence);
+    out.icp = solveIcp(points, icp_map, job.guess, job.priors, config_.icp);
+    out.result.iterations = out.icp->iterations;
+    out.result.matched_ratio = out.icp->matched_ratio;
+    out.result.cost = out.icp->cost;
+    out.result.status = statusOf(out.icp->status);
+    if (out.result.accepted()) out.estimate = out.icp->state;
+  }
+  job.priors.previous = nullptr;  // the job moves: no pointer into it survives
+  out.job = std::move(job);
+  return out;
+}
+
+OdometryResult RadarGyroOdometry::applyScan(const ScanSolution& s) {
+  OdometryResult result = s.result;
+  const ScanJob& job = s.job;
+  if (job.out_of_order) {
+    result.T_world_robot = T_world_robot(job.stamp);
+    result.velocity = velocity();
+    return result;
+  }
+  if (s.icp && job.priors.gyro_bias) {
     if (result.accepted()) {
-      estimate = icp.state;
-      if (priors.gyro_bias) {
-        bias_ = icp.gyro_bias_radps;
-        bias_variance_ = icp.gyro_bias_variance;
-      }
-    } else if (priors.gyro_bias) {
-      bias_variance_ = priors.gyro_bias->variance;  // the walk goes on without a measurement
+      bias_ = s.icp->gyro_bias_radps;
+      bias_variance_ = s.icp->gyro_bias_variance;
+    } else {
+      bias_variance_ = job.priors.gyro_bias->variance;  // the walk goes on without a measurement
     }
   }
-
+  const TrajectoryState& estimate = s.estimate;
+  const TrajectoryState* previous = job.first ? nullptr : &job.previous;
   if (result.accepted()) {
     // Motion-compensated map update: each point at its own time's pose.
     std::vector<Vec3> world;
-    world.reserve(points.size());
+    world.reserve(s.points.size());
     const ScanTrajectory trajectory(estimate, previous);
-    for (const IcpPoint& p : points)
+    for (const IcpPoint& p : s.points)
       world.push_back(trajectory.poseAt(p.stamp).T_world_robot * p.p_robot);
     map_.insert(world, scan_index_);
   }
-  if (!first || result.accepted()) {
+  if (!job.first || result.accepted()) {
     map_.prune(scan_index_);
     ++scan_index_;
   }
-  if (first && !result.accepted()) {
+  if (job.first && !result.accepted()) {
     result.T_world_robot = estimate.T_world_robot;
     return result;  // no state yet: the next scan tries to start again
   }
@@ -262,7 +294,7 @@ OdometryResult RadarGyroOdometry::onRadar(const PointCloud& cloud, Time scan_sta
   // Gyro samples up to the previous scan are no longer needed, except the one holding at it.
   const Time keep_from = scan_history_.front().stamp;
   while (gyro_.size() > 1 && gyro_[1].stamp <= keep_from) gyro_.pop_front();
-  rebuildChain(estimate, gyro_.empty() ? scan_stamp : std::max(scan_stamp, gyro_.back().stamp));
+  rebuildChain(estimate, gyro_.empty() ? job.stamp : std::max(job.stamp, gyro_.back().stamp));
 
   result.T_world_robot = estimate.T_world_robot;
   result.velocity = estimate.w_robot;

@@ -13,6 +13,7 @@
 // result and the estimator continues on its prior (the gyro/constant-velocity prediction); the map
 // is only updated from accepted scans. Nothing here throws or prints after construction.
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include "autonomy/common/messages.hpp"
@@ -98,13 +99,46 @@ struct OdometryResult {
   }
 };
 
+/// What one scan's registration needs, copied from the odometry by prepareScan(): the ICP can
+/// then run on another thread while onGyro() and the pose queries go on.
+struct ScanJob {
+  Time stamp;
+  bool out_of_order = false;  ///< not after the last scan: applyScan() reports kOutOfOrder
+  bool first = false;         ///< no state yet: this scan starts the map
+  PointCloud cloud;           ///< radar frame, per-point azimuth stamps
+  TrajectoryState previous;   ///< the last scan's state (unless first)
+  TrajectoryState guess;      ///< the gyro chain (or constant velocity) from it to the stamp
+  IcpPriors priors;           ///< gyro and bias terms; `previous` is set by solveScan()
+  double persistence = 0.0;
+};
+
+/// A solved ScanJob, for applyScan().
+struct ScanSolution {
+  ScanJob job;
+  OdometryResult result;     ///< status, iterations, matched ratio, cost, num_points
+  TrajectoryState estimate;  ///< the ICP's state if accepted, else the guess
+  std::vector<IcpPoint> points;  ///< the thinned scan, robot frame
+  std::optional<IcpResult> icp;
+};
+
 class RadarGyroOdometry {
  public:
   explicit RadarGyroOdometry(const OdometryConfig& config);
 
   /// Processes one scan; `points_radar` in the radar frame with per-point azimuth stamps,
-  /// `scan_stamp` the middle azimuth's time (the state's stamp).
+  /// `scan_stamp` the middle azimuth's time (the state's stamp). The same as
+  /// applyScan(solveScan(prepareScan(points_radar, scan_stamp))).
   OdometryResult onRadar(const PointCloud& points_radar, Time scan_stamp);
+
+  /// onRadar() in three steps, so that the ICP can run on another thread (the Navigator's
+  /// background processing): prepareScan() and applyScan() on the thread that calls onGyro();
+  /// solveScan() on any thread, reading only the configuration and the map, which nothing but
+  /// applyScan() changes. One scan at a time: apply a scan before the next one is prepared.
+  ScanJob prepareScan(const PointCloud& points_radar, Time scan_stamp) const;
+  ScanSolution solveScan(ScanJob job) const;
+  /// Installs the scan's state, updates the map and re-applies the gyro samples received since
+  /// the scan's stamp on top of the new state.
+  OdometryResult applyScan(const ScanSolution& solution);
   /// Buffers a gyro sample and extrapolates the state to its stamp. Samples not after the last
   /// one are ignored.
   void onGyro(const GyroSample& sample);
@@ -128,6 +162,10 @@ class RadarGyroOdometry {
   TrajectoryState gyroExtrapolate(const TrajectoryState& locked, const GyroSample& sample) const;
   /// scan state, then one state per gyro sample in (scan stamp, until].
   void rebuildChain(const TrajectoryState& scan_state, Time until);
+  /// The gyro and bias terms of a scan at `scan_stamp` after `previous`; the points' first and
+  /// last stamps bound the window of the mean gyro rate (eq. (8)).
+  IcpPriors gyroPriors(const PointCloud& cloud, const TrajectoryState& previous,
+                       Time scan_stamp) const;
 
   OdometryConfig config_;
   VoxelMap map_;

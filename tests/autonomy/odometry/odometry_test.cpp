@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/odometry/radar_gyro_odometry.hpp"
@@ -46,12 +47,15 @@ class Slalom {
 
 struct RunResult {
   std::vector<OdometryResult> results;
+  Mat4 final_pose = Mat4::Identity();  ///< T_world_robot at the newest gyro sample
   double final_translation_error_m = 0.0, final_yaw_error_deg = 0.0;
   double max_between_scan_error_m = 0.0, max_between_scan_yaw_deg = 0.0;
 };
 
-// Feeds `scans` scans at 4 Hz and 100 Hz gyro samples (each scan after its last azimuth).
-RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1) {
+// Feeds `scans` scans at 4 Hz and 100 Hz gyro samples (each scan after its last azimuth). With
+// `apply_after` > 0 each scan is prepared and solved when it arrives but applied only after that
+// many more gyro samples, as the Navigator does when it solves scans on another thread.
+RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int apply_after = 0) {
   static const Slalom truth;
   const eval::SyntheticScene scene = eval::makeYardScene(51, 40.0);
   const SE3 T_robot_radar(SO3(), Vec3(0.1, 0.0, 1.2));
@@ -62,11 +66,18 @@ RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1) {
   const Time t0 = Time{};
   Time next_gyro = Time{};
   const SE3 T_first = truth.pose(spec.scanStamp(t0));
+  std::optional<ScanSolution> pending;
+  int samples_since_scan = 0;
+  auto applyPending = [&] {
+    if (pending) out.results.push_back(odo.applyScan(*pending));
+    pending.reset();
+  };
   for (int i = 0; i < scans; ++i) {
     const Time start = t0 + Time::fromMillis(250 * i);
     const Time stamp = spec.scanStamp(start), end = start + Time::fromMillis(250);
     for (; next_gyro <= end; next_gyro += Time::fromMillis(10)) {
       odo.onGyro({next_gyro, Vec3(0, 0, Slalom::rate(next_gyro.seconds()))});
+      if (++samples_since_scan == apply_after) applyPending();
       if (i > 1 && next_gyro > stamp - Time::fromMillis(250)) {
         // Between scans: the motion extrapolated since the last scan against the true motion.
         const Time last_scan = stamp - Time::fromMillis(250);
@@ -83,8 +94,22 @@ RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1) {
         scene, [&](Time t) { return truth.pose(t) * T_robot_radar; }, start, spec);
     for (Point& p : cloud.points) p.xyz *= 1.0 + 0.0005 * rng.normal();  // ~2 cm range noise
     if (i == drop_scan) cloud.points.clear();
-    out.results.push_back(odo.onRadar(cloud, stamp));
+    if (apply_after > 0) {
+      applyPending();  // one scan at a time
+      pending = odo.solveScan(odo.prepareScan(cloud, stamp));
+      samples_since_scan = 0;
+    } else {
+      out.results.push_back(odo.onRadar(cloud, stamp));
+    }
   }
+  // 120 ms more of gyro after the last scan: the pose at the newest sample is the gyro chain on
+  // top of the last scan's state.
+  for (int k = 0; k < 12; ++k, next_gyro += Time::fromMillis(10)) {
+    odo.onGyro({next_gyro, Vec3(0, 0, Slalom::rate(next_gyro.seconds()))});
+    if (++samples_since_scan == apply_after) applyPending();
+  }
+  applyPending();
+  out.final_pose = odo.T_world_robot(next_gyro - Time::fromMillis(10)).matrix();
   const Time last = spec.scanStamp(t0 + Time::fromMillis(250 * (scans - 1)));
   const SE3 rel_true = T_first.inverse() * truth.pose(last);
   const Vec6 e = (rel_true.inverse() * odo.T_world_robot(last)).log();
@@ -276,6 +301,20 @@ TEST(RadarGyroOdometry, Deterministic) {
     EXPECT_EQ(a.results[i].iterations, b.results[i].iterations);
     EXPECT_EQ(a.results[i].cost, b.results[i].cost);
   }
+}
+
+TEST(RadarGyroOdometry, AScanAppliedAfterLaterGyroSamplesEndsInTheSameState) {
+  // Solved at once but applied 10 gyro samples (100 ms) later: the samples that arrived meanwhile
+  // extrapolated the previous state, and applyScan() re-applies them on the new one, with the
+  // new bias estimate. Every result and the final pose are bit for bit those of onRadar().
+  const RunResult now = run(robotConfig(true), 12), later = run(robotConfig(true), 12, -1, 10);
+  ASSERT_EQ(now.results.size(), later.results.size());
+  for (std::size_t i = 0; i < now.results.size(); ++i) {
+    EXPECT_EQ(now.results[i].status, later.results[i].status) << i;
+    EXPECT_EQ(now.results[i].T_world_robot.matrix(), later.results[i].T_world_robot.matrix()) << i;
+    EXPECT_EQ(now.results[i].gyro_bias_radps, later.results[i].gyro_bias_radps) << i;
+  }
+  EXPECT_EQ(now.final_pose, later.final_pose);
 }
 
 TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
