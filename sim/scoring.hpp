@@ -45,12 +45,13 @@ ErrorStats errorStats(const std::vector<double>& errors);
 
 /// Where a repeat's CPU time went (s). The simulation thread runs the physics, the Navigator and
 /// the bookkeeping; everything else (the radar render pool, the radar model's own workers, the
-/// Navigator's background localization) is `worker_threads_s`, the process CPU time minus the
+/// Navigator's background thread) is `worker_threads_s`, the process CPU time minus the
 /// simulation thread's.
 struct CpuBreakdown {
-  double worker_threads_s = 0.0;   ///< Radar rendering; the localization when in the background.
-  double navigator_scans_s = 0.0;  ///< Navigator::onRadar on the simulation thread: extraction,
-                                   ///< odometry (and localization unless in the background).
+  double worker_threads_s = 0.0;   ///< Radar rendering; the Navigator's odometry ICP and
+                                   ///< localization when in the background.
+  double navigator_scans_s = 0.0;  ///< Navigator::onRadar on the simulation thread: extraction
+                                   ///< (and odometry and localization unless in the background).
   double navigator_gyro_s = 0.0;   ///< Navigator::onGyro: the 100 Hz gyro odometry.
   double command_s = 0.0;          ///< The driver's commands: the MPC solve (or the pilot).
   double physics_s = 0.0;          ///< Vehicle physics steps.

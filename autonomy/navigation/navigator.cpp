@@ -111,7 +111,8 @@ void Navigator::startRepeat(const std::filesystem::path& map_path, const SE3& T_
 void Navigator::resumeRepeat() {
   if (status_.state != NavigatorState::kHalted || !repeat_map_) return;
   // Restart the localizer at the vertex closest to the current estimate: the latest localization
-  // (it kept running while the robot was driven back) chained with the odometry since.
+  // (it kept running while the robot was driven back) chained with the odometry since (a scan
+  // still within its latency is not used yet, as for the commands).
   applyReadyScans(last_message_);
   // Later scans' localizations started before this reset, as they would have run inside
   // onRadar() without the background thread: they finish first, and are applied when ready.
@@ -223,6 +224,8 @@ void Navigator::onTeachScan(const PointCloud& points) {
 
 void Navigator::onRepeatScan(const RadarScan& scan) {
   // One scan at a time in the odometry: the previous scan's result is used now at the latest.
+  // This keeps at most one job in flight, which is what makes it safe: the job reads the sliding
+  // map that only applyScan() changes.
   applyReadyScans(last_message_, true);
   const Time delivered =
       scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
@@ -256,8 +259,9 @@ void Navigator::onRepeatScan(const RadarScan& scan) {
 
 void Navigator::applyReadyScans(Time t, bool all) {
   while (!pending_.empty() && (all || pending_.front().ready <= t)) {
-    ScanOutcome outcome = pending_.front().outcome.get();
-    pending_.pop_front();
+    std::future<ScanOutcome> ready = std::move(pending_.front().outcome);
+    pending_.pop_front();  // first: a job that threw does not block the ones after it
+    ScanOutcome outcome = ready.get();
     const odometry::OdometryResult odo = odometry_->applyScan(outcome.odometry);
     status_.last_odometry = odo;
     if (!outcome.localization) continue;  // the odometry ignored the scan (out of order)

@@ -26,8 +26,8 @@
 // results become usable `localization_latency` after the scan's last azimuth (the time the driver
 // delivered it), or when the next scan arrives if that is sooner; a command before then still
 // chains from the previous scan's state, extrapolated by the gyro. Both run on a background
-// thread meanwhile (background_localization), with the same results as inline. Solve times reported by the
-// MPC are for reporting only. Nothing here reads a clock; same messages -> identical commands.
+// thread meanwhile (background_localization), with the same results as inline. Solve times
+// reported by the MPC are for reporting only. Nothing here reads a clock; same messages -> identical commands.
 // Map-file errors throw mapping::MapStoreError from startTeach/startRepeat (not per message).
 #include <deque>
 #include <filesystem>
@@ -61,11 +61,13 @@ struct NavigatorConfig {
   /// Modelled time from a repeat scan's delivery (last azimuth) to its odometry and localization
   /// results (extraction, odometry and localization ICP): 100 ms, a conservative bound for the
   /// published stack's per-scan processing on a laptop CPU at 4 Hz (the scan period is 250 ms).
-  /// In a teach the odometry is used at once (nothing is driven from it).
+  /// A scan's results are used when the next scan arrives at the latest (the odometry takes one
+  /// scan at a time), so a latency above the scan period acts as one scan period. In a teach the
+  /// odometry is used at once (nothing is driven from it).
   Time localization_latency = Time::fromMillis(100);
   /// Runs each repeat scan's odometry ICP and localization on a background thread while the
-  /// caller goes on (the results are used only once localization_latency has passed, so they are
-  /// the same either way; false runs them inside onRadar()).
+  /// caller goes on (the results are used only when their time comes, so they are the same
+  /// either way; false runs them inside onRadar()).
   bool background_localization = true;
   /// The repeat ends when the robot's projection is this close to the path end (m).
   double goal_tolerance_m = 0.15;
@@ -100,7 +102,7 @@ struct NavigatorStatus {
   int map_vertices = 0;         ///< Vertices written (teach) or loaded (repeat).
   int scans = 0;                ///< Radar scans received (all states).
   int gyro_samples = 0;
-  int odometry_failures = 0;    ///< Scans the odometry rejected.
+  int odometry_failures = 0;    ///< Scans the odometry rejected (in a repeat: counted when used).
   int localization_failures = 0;///< Scans not localized (poor match or lost), counted when used.
   int mpc_solves = 0;
   int mpc_failures = 0;         ///< Solves whose command was not used.

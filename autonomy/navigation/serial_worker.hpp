@@ -1,8 +1,8 @@
 #pragma once
 // SerialWorker: one background thread that runs submitted tasks one at a time, in submission
-// order. The Navigator hands it each scan's localization: the localizer's state carries from one
-// scan to the next, so the tasks must not overlap or reorder, and the caller only needs a result
-// once its modelled latency has passed (DESIGN.md §6: independent work overlaps in time without
+// order. The Navigator hands it each repeat scan's odometry ICP and localization: their states
+// carry from one scan to the next, so the tasks must not overlap or reorder, and the caller only
+// needs a result once its modelled latency has passed (DESIGN.md §6: independent work overlaps in time without
 // changing any result).
 #include <condition_variable>
 #include <deque>

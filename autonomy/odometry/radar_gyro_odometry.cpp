@@ -164,6 +164,8 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
   job.first = chain_.empty();
   if (!job.first && scan_stamp <= scan_history_.back().stamp) {
     job.out_of_order = true;
+    // What is reported for it: the estimate at its stamp when it arrived.
+    job.guess = TrajectoryState{scan_stamp, T_world_robot(scan_stamp), velocity()};
     return job;
   }
   job.cloud = cloud;
@@ -257,8 +259,8 @@ OdometryResult RadarGyroOdometry::applyScan(const ScanSolution& s) {
   OdometryResult result = s.result;
   const ScanJob& job = s.job;
   if (job.out_of_order) {
-    result.T_world_robot = T_world_robot(job.stamp);
-    result.velocity = velocity();
+    result.T_world_robot = job.guess.T_world_robot;
+    result.velocity = job.guess.w_robot;
     return result;
   }
   if (s.icp && job.priors.gyro_bias) {

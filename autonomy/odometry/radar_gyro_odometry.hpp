@@ -107,7 +107,9 @@ struct ScanJob {
   bool first = false;         ///< no state yet: this scan starts the map
   PointCloud cloud;           ///< radar frame, per-point azimuth stamps
   TrajectoryState previous;   ///< the last scan's state (unless first)
-  TrajectoryState guess;      ///< the gyro chain (or constant velocity) from it to the stamp
+  /// The gyro chain (or constant velocity) from it to the stamp; for an out-of-order scan, the
+  /// estimate at its stamp when it arrived (what is reported for it).
+  TrajectoryState guess;
   IcpPriors priors;           ///< gyro and bias terms; `previous` is set by solveScan()
   double persistence = 0.0;
 };

@@ -304,17 +304,23 @@ TEST(RadarGyroOdometry, Deterministic) {
 }
 
 TEST(RadarGyroOdometry, AScanAppliedAfterLaterGyroSamplesEndsInTheSameState) {
-  // Solved at once but applied 10 gyro samples (100 ms) later: the samples that arrived meanwhile
-  // extrapolated the previous state, and applyScan() re-applies them on the new one, with the
-  // new bias estimate. Every result and the final pose are bit for bit those of onRadar().
-  const RunResult now = run(robotConfig(true), 12), later = run(robotConfig(true), 12, -1, 10);
-  ASSERT_EQ(now.results.size(), later.results.size());
-  for (std::size_t i = 0; i < now.results.size(); ++i) {
-    EXPECT_EQ(now.results[i].status, later.results[i].status) << i;
-    EXPECT_EQ(now.results[i].T_world_robot.matrix(), later.results[i].T_world_robot.matrix()) << i;
-    EXPECT_EQ(now.results[i].gyro_bias_radps, later.results[i].gyro_bias_radps) << i;
+  // Solved at once but applied 10 gyro samples (100 ms) later, or only when the next scan
+  // arrives (30 > the 25 samples between scans): the samples that arrived meanwhile extrapolated
+  // the previous state, and applyScan() re-applies them on the new one, with the new bias
+  // estimate. Every result and the final pose are bit for bit those of onRadar().
+  const RunResult now = run(robotConfig(true), 12);
+  for (int apply_after : {10, 30}) {
+    const RunResult later = run(robotConfig(true), 12, -1, apply_after);
+    ASSERT_EQ(now.results.size(), later.results.size()) << apply_after;
+    for (std::size_t i = 0; i < now.results.size(); ++i) {
+      const OdometryResult &a = now.results[i], &b = later.results[i];
+      EXPECT_EQ(a.status, b.status) << apply_after << " " << i;
+      EXPECT_EQ(a.T_world_robot.matrix(), b.T_world_robot.matrix()) << apply_after << " " << i;
+      EXPECT_EQ(a.velocity, b.velocity) << apply_after << " " << i;
+      EXPECT_EQ(a.gyro_bias_radps, b.gyro_bias_radps) << apply_after << " " << i;
+    }
+    EXPECT_EQ(now.final_pose, later.final_pose) << apply_after;
   }
-  EXPECT_EQ(now.final_pose, later.final_pose);
 }
 
 TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
@@ -325,6 +331,12 @@ TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
       scene, [](Time) { return SE3(); }, Time{}, spec);
   ASSERT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kInitialized);
   EXPECT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kOutOfOrder);
+  // Applied later, an ignored scan still reports the estimate of when it arrived.
+  const ScanSolution ignored = odo.solveScan(odo.prepareScan(cloud, Time::fromMillis(100)));
+  const Mat4 then = odo.T_world_robot(Time::fromMillis(100)).matrix();
+  const OdometryResult late = odo.applyScan(ignored);
+  EXPECT_EQ(late.status, OdometryStatus::kOutOfOrder);
+  EXPECT_EQ(late.T_world_robot.matrix(), then);
   EXPECT_EQ(odo.onRadar(cloud, Time::fromMillis(375)).status, OdometryStatus::kConverged);
 }
 
