@@ -80,13 +80,15 @@ TrajectoryState RadarGyroOdometry::gyroExtrapolate(const TrajectoryState& locked
   return x;
 }
 
-void RadarGyroOdometry::rebuildChain(const TrajectoryState& scan_state, Time until) {
-  chain_.assign(1, scan_state);
-  if (!config_.use_gyro) return;
+std::vector<TrajectoryState> RadarGyroOdometry::gyroChain(const TrajectoryState& scan_state,
+                                                          Time until) const {
+  std::vector<TrajectoryState> chain(1, scan_state);
+  if (!config_.use_gyro) return chain;
   for (const GyroSample& s : gyro_) {
     if (s.stamp <= scan_state.stamp || s.stamp > until) continue;
-    chain_.push_back(gyroExtrapolate(chain_.back(), s));
+    chain.push_back(gyroExtrapolate(chain.back(), s));
   }
+  return chain;
 }
 
 void RadarGyroOdometry::onGyro(const GyroSample& sample) {
@@ -180,13 +182,7 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
     return job;
   }
   job.previous = scan_history_.back();
-  TrajectoryState x = job.previous;
-  if (config_.use_gyro) {
-    for (const GyroSample& s : gyro_) {
-      if (s.stamp > job.previous.stamp && s.stamp <= scan_stamp) x = gyroExtrapolate(x, s);
-    }
-  }
-  job.guess = extrapolateState(x, scan_stamp);
+  job.guess = extrapolateState(gyroChain(job.previous, scan_stamp).back(), scan_stamp);
   job.priors = gyroPriors(cloud, job.previous, scan_stamp);
   // A voxel of the first scans cannot have been observed more often than the map has scans.
   job.persistence = std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
@@ -296,7 +292,7 @@ OdometryResult RadarGyroOdometry::applyScan(const ScanSolution& s) {
   // Gyro samples up to the previous scan are no longer needed, except the one holding at it.
   const Time keep_from = scan_history_.front().stamp;
   while (gyro_.size() > 1 && gyro_[1].stamp <= keep_from) gyro_.pop_front();
-  rebuildChain(estimate, gyro_.empty() ? job.stamp : std::max(job.stamp, gyro_.back().stamp));
+  chain_ = gyroChain(estimate, gyro_.empty() ? job.stamp : std::max(job.stamp, gyro_.back().stamp));
 
   result.T_world_robot = estimate.T_world_robot;
   result.velocity = estimate.w_robot;

@@ -162,8 +162,8 @@ class RadarGyroOdometry {
  private:
   /// Eq. (8) problem: the state at `sample.stamp` from `locked`.
   TrajectoryState gyroExtrapolate(const TrajectoryState& locked, const GyroSample& sample) const;
-  /// scan state, then one state per gyro sample in (scan stamp, until].
-  void rebuildChain(const TrajectoryState& scan_state, Time until);
+  /// The scan state, then one state per gyro sample in (scan stamp, until].
+  std::vector<TrajectoryState> gyroChain(const TrajectoryState& scan_state, Time until) const;
   /// The gyro and bias terms of a scan at `scan_stamp` after `previous`; the points' first and
   /// last stamps bound the window of the mean gyro rate (eq. (8)).
   IcpPriors gyroPriors(const PointCloud& cloud, const TrajectoryState& previous,
