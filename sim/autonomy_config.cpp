@@ -100,6 +100,9 @@ void readLocalization(const YamlReader& r, localization::LocalizerConfig& c) {
     RTR_READ(*icp, c.icp, surface_min_points);
     RTR_READ(*icp, c.icp, surface_max_ratio);
     RTR_READ(*icp, c.icp, surface_tangent_sigma_m);
+    RTR_READ(*icp, c.icp, pair_shrink);
+    RTR_READ(*icp, c.icp, converged_translation_m);
+    RTR_READ(*icp, c.icp, converged_rotation_rad);
   }
   r.validate(c);
 }

@@ -20,7 +20,8 @@
 //                    search: {window_back, window_ahead, rotation_weight_m},
 //                    icp: {max_iterations, initial_max_pair_m, final_max_pair_m, cauchy_k,
 //                    point_sigma_m, surface_radius_m, surface_min_points, surface_max_ratio,
-//                    surface_tangent_sigma_m}}
+//                    surface_tangent_sigma_m, pair_shrink, converged_translation_m,
+//                    converged_rotation_rad}}
 //     mpc:          {weights: {position, heading, v, w, dv, dw}, model: {horizon, dt_s, lag_alpha,
 //                    v_max_mps, w_max_radps, corridor_m}, speed: {target_mps, min_mps, end_ramp_m,
 //                    yaw_rate_budget_radps}, feedforward, warm_start, max_iterations}
