@@ -49,6 +49,7 @@ void readOdometry(const YamlReader& r, odometry::OdometryConfig& c) {
     RTR_READ(*icp, c.icp, line_radius_m);
     RTR_READ(*icp, c.icp, line_eigen_ratio);
     RTR_READ(*icp, c.icp, persistence_points);
+    icp->validate(c.icp);  // an error names autonomy.odometry.icp.<key>
   }
   r.validate(c);
 }
@@ -103,6 +104,7 @@ void readLocalization(const YamlReader& r, localization::LocalizerConfig& c) {
     RTR_READ(*icp, c.icp, pair_shrink);
     RTR_READ(*icp, c.icp, converged_translation_m);
     RTR_READ(*icp, c.icp, converged_rotation_rad);
+    icp->validate(c.icp);  // an error names autonomy.localization.icp.<key>
   }
   r.validate(c);
 }

@@ -29,6 +29,11 @@ expect "run: bad fault probability" 1 "rtr: error: $d/bad_fault_probability.yaml
   "$rtr" run $d/bad_fault_probability.yaml -o "$tmp/e"
 expect "run: unknown autonomy key" 1 "rtr: error: $d/bad_autonomy_key.yaml:5:29: autonomy.mpc.weights.headng: unknown key (known here: dv, dw, heading, position, v, w)" \
   "$rtr" run $d/bad_autonomy_key.yaml -o "$tmp/f"
+# A value an ICP's validate() rejects names its full key, the icp section included.
+expect "run: bad localization icp value" 1 "rtr: error: scenarios/ci/short_repeat.yaml: autonomy.localization.icp.converged_rotation_rad: must be > 0" \
+  "$rtr" run scenarios/ci/short_repeat.yaml --set autonomy.localization.icp.converged_rotation_rad=0 -o "$tmp/g"
+expect "run: bad odometry icp value" 1 "rtr: error: scenarios/ci/short_repeat.yaml: autonomy.odometry.icp.cauchy_k: must be positive" \
+  "$rtr" run scenarios/ci/short_repeat.yaml --set autonomy.odometry.icp.cauchy_k=-1 -o "$tmp/h"
 "$rtr" dataset scenarios/ci/short_teach.yaml >/dev/null 2>&1
 [[ $? == 2 ]] && echo "ok: -o is required (exit 2)" || { echo "FAIL: missing -o is not a usage error"; fail=1; }
 for f in "$tmp"/*; do [[ -e $f ]] && { echo "FAIL: left behind: $f"; fail=1; }; done
