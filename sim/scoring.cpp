@@ -69,6 +69,9 @@ RepeatScore poolScores(const std::vector<RepeatScore>& repeats) {
     all.wall_time_s += r.wall_time_s;
     all.cpu_time_s += r.cpu_time_s;
     all.cpu += r.cpu;
+    all.sim_thread_wait_s += r.sim_thread_wait_s;
+    all.render_wait_s += r.render_wait_s;
+    all.command_wait_s += r.command_wait_s;
     all.resident_mib = std::max(all.resident_mib, r.resident_mib);
     all.completed = all.completed && r.completed;
     all.corridor_breaches += r.corridor_breaches;
@@ -128,6 +131,9 @@ nlohmann::json timingJson(const RepeatScore& r) {
                           {"command", r.cpu.command_s},
                           {"physics", r.cpu.physics_s},
                           {"other", r.cpu.other_s}};
+  j["simulation_thread_wait_s"] = {{"total", r.sim_thread_wait_s},
+                                   {"radar_render", r.render_wait_s},
+                                   {"in_commands", r.command_wait_s}};
   return j;
 }
 

@@ -77,6 +77,14 @@ struct RepeatScore {
   double cpu_time_s = 0.0;
   double resident_mib = 0.0;
   CpuBreakdown cpu;
+  /// Wall time the simulation thread was not running (the repeat's wall time minus the thread's
+  /// CPU time), and two parts of it (s; timing only): waiting for radar renders, and inside the
+  /// commands without running (waiting for the Navigator's background scan results, due a
+  /// modelled latency after each scan, or preempted there). The rest: preempted elsewhere.
+  /// Where the real-time factor goes when the simulation thread's own work is not the limit.
+  double sim_thread_wait_s = 0.0;
+  double render_wait_s = 0.0;
+  double command_wait_s = 0.0;
   bool completed = false;        ///< Reached the end of the path.
   std::string outcome;           ///< "completed", "stuck", "time_limit", "interrupted", ...
   /// Ground-truth samples beyond the MPC corridor + 0.1 m while the Navigator was driving the robot

@@ -169,6 +169,7 @@ class RepeatCommander : public CommandSource {
   }
   VelocityCommand command(Time t) override {
     ScopedCpu cpu(command_cpu_s);
+    const ScopedWall wall(command_wall_s);
     VelocityCommand cmd;
     cmd.stamp = t;
     if (done_) return cmd;
@@ -187,6 +188,7 @@ class RepeatCommander : public CommandSource {
   std::vector<EstimateRow> estimates;
   std::vector<MpcRow> solves;
   double command_cpu_s = 0.0;  ///< Simulation-thread CPU producing commands (MPC or pilot, s).
+  double command_wall_s = 0.0;  ///< Wall time in command(), waits for the Navigator included (s).
 
  private:
   VelocityCommand pilotAll(Time t) {
@@ -689,8 +691,12 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       score.sim_time_s = r.sim_time.seconds();
       score.wall_time_s = secondsSince(phase_start);
       score.cpu_time_s = processCpuSeconds() - phase_cpu_start;
-      score.cpu = cpuBreakdown(score.cpu_time_s, threadCpuSeconds() - thread_cpu_start, link,
-                               driver.command_cpu_s, r.physics_cpu_s);
+      const double sim_thread_cpu_s = threadCpuSeconds() - thread_cpu_start;
+      score.cpu = cpuBreakdown(score.cpu_time_s, sim_thread_cpu_s, link, driver.command_cpu_s,
+                               r.physics_cpu_s);
+      score.sim_thread_wait_s = std::max(0.0, score.wall_time_s - sim_thread_cpu_s);
+      score.render_wait_s = r.render_wait_s;
+      score.command_wait_s = std::max(0.0, driver.command_wall_s - driver.command_cpu_s);
       score.resident_mib = residentMib();
       session.repeats.push_back(std::move(score));
     }

@@ -1,5 +1,6 @@
 #include "sim/simulator.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <queue>
@@ -153,7 +154,10 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
         if (im.radar_for_delivery.count(*index) == 0) {
           collect(false);
           if (im.radar_for_delivery.count(*index) == 0 && !wait) return;
+          const auto wait_start = std::chrono::steady_clock::now();
           while (im.radar_for_delivery.count(*index) == 0) notifyRadar(*im.pool->takeNext(true));
+          result.render_wait_s +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - wait_start).count();
         }
         auto it = im.radar_for_delivery.find(*index);
         for (SensorConsumer* c : consumers_) c->onRadar(it->second);

@@ -89,6 +89,9 @@ struct RunResult {
   /// CPU time of the simulation thread in the vehicle's physics steps (s; timing only): one step
   /// in 16 is timed and the sum scaled by 16.
   double physics_cpu_s = 0.0;
+  /// Wall time the simulation thread waited for radar scans still rendering when their
+  /// delivery was due before a control tick (s; timing only, varies run to run).
+  double render_wait_s = 0.0;
 };
 
 class Simulator {

@@ -65,6 +65,25 @@ TEST(Scores, PoolingConcatenatesSamplesAndSumsDistances) {
   EXPECT_TRUE(all.completed);
 }
 
+TEST(Scores, TimingHasTheSimulationThreadWaitsSummedOverRepeats) {
+  std::vector<RepeatScore> reps = {score(1, {0.1}, 100, 100, 0), score(2, {0.3}, 100, 100, 0)};
+  reps[0].sim_thread_wait_s = 1.5;
+  reps[0].render_wait_s = 0.5;
+  reps[1].sim_thread_wait_s = 2.0;
+  reps[1].render_wait_s = 0.25;
+  reps[1].command_wait_s = 1.0;
+  RunInfo info;
+  info.scenario = "s";
+  const nlohmann::json j = metricsJson(info, reps);
+  EXPECT_DOUBLE_EQ(j["timing"]["repeats"][1]["simulation_thread_wait_s"]["total"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j["timing"]["summary"]["simulation_thread_wait_s"]["total"].get<double>(), 3.5);
+  EXPECT_DOUBLE_EQ(
+      j["timing"]["summary"]["simulation_thread_wait_s"]["radar_render"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(
+      j["timing"]["summary"]["simulation_thread_wait_s"]["in_commands"].get<double>(), 1.0);
+  EXPECT_FALSE(j["summary"].contains("simulation_thread_wait_s"));  // timing only
+}
+
 TEST(Scores, MetricsJsonHasThePaperKeysAndNullWithoutGps) {
   RunInfo info;
   info.scenario = "s";

@@ -109,6 +109,12 @@ class RunCommand : public Command {
                   "gyro %.0f, commands %.0f, physics %.0f, other %.0f)\n",
                   k * c.total(), k * c.worker_threads_s, k * c.navigator_scans_s,
                   k * c.navigator_gyro_s, k * c.command_s, k * c.physics_s, k * c.other_s);
+      // Where the rest of the wall time went (metrics.json timing.simulation_thread_wait_s).
+      std::printf("simulation thread idle %.1f s of the repeats' %.1f s wall: %.1f s waiting for "
+                  "radar renders, %.1f s in the commands (the Navigator's scan results), %.1f s "
+                  "preempted elsewhere\n",
+                  all.sim_thread_wait_s, all.wall_time_s, all.render_wait_s, all.command_wait_s,
+                  std::max(0.0, all.sim_thread_wait_s - all.render_wait_s - all.command_wait_s));
     }
     std::printf("run directory: %s\n", result.directory.c_str());
     return 0;
