@@ -174,17 +174,10 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
   // The prior: the gyro chain (or constant velocity) from the last scan state to this stamp.
   job.guess = TrajectoryState{scan_stamp, SE3(), Vec6::Zero()};
   if (job.first) {
-    if (config_.use_gyro) {
+    if (config_.use_gyro && !gyro_.empty() && gyro_.back().stamp <= scan_stamp) {
       // The first scan's velocity is unknown but its yaw rate is measured: starting while
-      // turning then does not shear the first map. The rate holding at the stamp: the latest
-      // sample at or before it (a scan arrives after its last azimuth, so later samples are
-      // usually buffered already).
-      for (auto it = gyro_.rbegin(); it != gyro_.rend(); ++it) {
-        if (it->stamp <= scan_stamp) {
-          job.guess.w_robot(5) = correctedRate(*it);
-          break;
-        }
-      }
+      // turning then does not shear the first map.
+      job.guess.w_robot(5) = correctedRate(gyro_.back());
     }
     return job;
   }

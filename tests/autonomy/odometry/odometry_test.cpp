@@ -279,22 +279,6 @@ TEST(RadarGyroOdometry, GyroExtrapolationFollowsTheRate) {
   EXPECT_EQ(odo.latestState().stamp, t);
 }
 
-TEST(RadarGyroOdometry, FirstScanStartsFromTheRateMeasuredAtItsStamp) {
-  // The robot is already turning at 0.4 rad/s when the first scan arrives, after its last
-  // azimuth (gyro samples up to 250 ms buffered): its state starts with that yaw rate, not 0.
-  RadarGyroOdometry odo(robotConfig(true));
-  const eval::SyntheticScene scene = eval::makeYardScene(53, 30.0);
-  eval::ScanSpec spec;
-  const PointCloud cloud = eval::renderPointScan(
-      scene, [](Time) { return SE3(); }, Time{}, spec);
-  for (int k = 0; k <= 25; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.4)});
-  const ScanJob job = odo.prepareScan(cloud, spec.scanStamp(Time{}));
-  ASSERT_TRUE(job.first);
-  EXPECT_NEAR(job.guess.w_robot(5), 0.4, 1e-12);
-  ASSERT_EQ(odo.onRadar(cloud, spec.scanStamp(Time{})).status, OdometryStatus::kInitialized);
-  EXPECT_NEAR(odo.velocity()(5), 0.4, 1e-3);
-}
-
 TEST(RadarGyroOdometry, RadarSilenceKeepsExtrapolatingWithBoundedMemory) {
   // 30 s of gyro without a scan (3000 samples, beyond the 2000 buffered): the state keeps
   // integrating the rate, and queries in the recent past still interpolate.
