@@ -176,7 +176,11 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
   if (job.first) {
     if (config_.use_gyro && !gyro_.empty() && gyro_.back().stamp <= scan_stamp) {
       // The first scan's velocity is unknown but its yaw rate is measured: starting while
-      // turning then does not shear the first map.
+      // turning then does not shear the first map. Only when no later sample is buffered yet:
+      // in the closed loop a scan arrives after its last azimuth, so the first state starts at
+      // rest (the robot starts standing). Taking the sample at the stamp instead was tried: it
+      // changed the Mars Dome Loop's teach map enough for one repeat in ten to lose its
+      // localization in the sparse east (README, Known gaps).
       job.guess.w_robot(5) = correctedRate(gyro_.back());
     }
     return job;
