@@ -160,14 +160,14 @@ std::vector<Vec3> Navigator::robotFramePoints(const PointCloud& radar_points,
   std::vector<Vec3> out;
   out.reserve(radar_points.points.size());
   const odometry::ScanJob& job = solution.job;
-  const odometry::ScanTrajectory trajectory(solution.estimate, job.first ? nullptr : &job.previous);
+  odometry::ScanPoses poses(solution.estimate, job.first ? nullptr : &job.previous);
   const SE3 T_robot_world = solution.estimate.T_world_robot.inverse();
-  // The points of one azimuth share its stamp (and come together): one pose per azimuth.
+  // The points of one azimuth share its stamp (and come together): one transform per azimuth.
   std::optional<Time> last_stamp;
   SE3 T;
   for (const Point& p : radar_points.points) {
     if (!last_stamp || p.stamp != *last_stamp) {
-      T = T_robot_world * trajectory.poseAt(p.stamp).T_world_robot * T_robot_radar;
+      T = T_robot_world * poses.T_world_robot(p.stamp) * T_robot_radar;
       last_stamp = p.stamp;
     }
     out.push_back(T.rotation().matrix() * p.xyz + T.translation());

@@ -181,6 +181,27 @@ class ScanTrajectory {
   std::optional<GpInterpolator> interpolator_;
 };
 
+/// The robot pose (no Jacobian) at the times of one scan's points, asked in point order: the
+/// points of an azimuth share their stamp and come together, so the pose is computed once per
+/// azimuth. For moving a scan's points with the trajectory the ICP solved.
+class ScanPoses {
+ public:
+  ScanPoses(const TrajectoryState& state, const TrajectoryState* previous)
+      : trajectory_(state, previous) {}
+  const SE3& T_world_robot(Time t) {
+    if (!stamp_ || t != *stamp_) {
+      T_ = trajectory_.poseAt(t).T_world_robot;
+      stamp_ = t;
+    }
+    return T_;
+  }
+
+ private:
+  ScanTrajectory trajectory_;
+  std::optional<Time> stamp_;
+  SE3 T_;
+};
+
 /// Eq. (9) for one pair: the residual and its Jacobian with respect to the pose perturbation.
 Vec3 pointError(const Vec3& p_map, const Vec3& p_robot, const SE3& T_world_robot,
                 Eigen::Matrix<double, 3, 6>* J_pose);

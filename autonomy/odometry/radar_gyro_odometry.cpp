@@ -277,9 +277,8 @@ OdometryResult RadarGyroOdometry::applyScan(const ScanSolution& s) {
     // Motion-compensated map update: each point at its own time's pose.
     std::vector<Vec3> world;
     world.reserve(s.points.size());
-    const ScanTrajectory trajectory(estimate, previous);
-    for (const IcpPoint& p : s.points)
-      world.push_back(trajectory.poseAt(p.stamp).T_world_robot * p.p_robot);
+    ScanPoses poses(estimate, previous);
+    for (const IcpPoint& p : s.points) world.push_back(poses.T_world_robot(p.stamp) * p.p_robot);
     map_.insert(world, scan_index_);
   }
   if (!job.first || result.accepted()) {
