@@ -340,6 +340,27 @@ TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
   EXPECT_EQ(odo.onRadar(cloud, Time::fromMillis(375)).status, OdometryStatus::kConverged);
 }
 
+TEST(RadarGyroOdometry, OutOfOrderScanAppliedLateReportsTheStateOfWhenItArrived) {
+  // With the gyro the newest state moves on between prepare and apply: the ignored scan still
+  // reports the velocity (and pose) it was prepared with, not the newer ones.
+  RadarGyroOdometry odo(robotConfig(true));
+  const eval::SyntheticScene scene = eval::makeYardScene(53, 30.0);
+  eval::ScanSpec spec;
+  const PointCloud cloud = eval::renderPointScan(
+      scene, [](Time) { return SE3(); }, Time{}, spec);
+  for (int k = 0; k <= 25; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.0)});
+  ASSERT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kInitialized);
+  const ScanJob job = odo.prepareScan(cloud, Time::fromMillis(100));
+  const Vec6 velocity_then = odo.velocity();
+  const Mat4 pose_then = odo.T_world_robot(Time::fromMillis(100)).matrix();
+  for (int k = 26; k <= 45; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.3)});
+  ASSERT_GT((odo.velocity() - velocity_then).norm(), 0.1);  // the newest state did move on
+  const OdometryResult late = odo.applyScan(odo.solveScan(job));
+  EXPECT_EQ(late.status, OdometryStatus::kOutOfOrder);
+  EXPECT_EQ(late.velocity, velocity_then);
+  EXPECT_EQ(late.T_world_robot.matrix(), pose_then);
+}
+
 TEST(RadarGyroOdometry, BadConfigNamesTheKey) {
   OdometryConfig cfg;
   cfg.icp.cauchy_k = -1.0;
