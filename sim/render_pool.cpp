@@ -2,16 +2,21 @@
 
 #include <cstdlib>
 
+#include "sensors/radar/worker_pool.hpp"
+
 namespace rtr::sim {
 
 RenderPool::RenderPool(std::vector<std::unique_ptr<RadarSensor>> radars, bool threaded,
-                       AfterRender after, std::size_t max_queued)
+                       AfterRender after, std::size_t max_queued, int nice)
     : radars_(std::move(radars)), after_(std::move(after)), max_queued_(max_queued), threaded_(threaded) {
   if (radars_.empty()) std::abort();  // broken invariant: the caller checks
   if (!threaded_) return;
   workers_ = std::vector<Worker>(radars_.size());
   for (std::size_t w = 0; w < workers_.size(); ++w) {
-    workers_[w].thread = std::thread([this, w] { workerLoop(w); });
+    workers_[w].thread = std::thread([this, w, nice] {
+      sensors::lowerThreadPriority(nice);
+      workerLoop(w);
+    });
   }
 }
 

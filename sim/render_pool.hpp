@@ -38,8 +38,9 @@ class RenderPool {
 
   /// `radars` must hold at least one sensor; with `threaded` false, sensor 0 renders inline.
   /// `max_queued` bounds the jobs waiting per worker (the submitter blocks when it is reached).
+  /// The workers run at nice level `nice` (sensors::lowerThreadPriority(); 0: default priority).
   RenderPool(std::vector<std::unique_ptr<RadarSensor>> radars, bool threaded, AfterRender after,
-             std::size_t max_queued = 8);
+             std::size_t max_queued = 8, int nice = 0);
   ~RenderPool();
   RenderPool(const RenderPool&) = delete;
   RenderPool& operator=(const RenderPool&) = delete;

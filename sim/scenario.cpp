@@ -148,6 +148,7 @@ void readSimulation(const YamlReader& r, SimulatorConfig& c, bool& radar_workers
   r.read("control_period_s", c.control_period_s);
   r.read("max_sim_time_s", c.max_sim_time_s);
   radar_workers_set = r.read("radar_workers", c.radar_workers);
+  r.read("radar_nice", c.radar_nice);
   if (auto lat = r.optionalChild("latency")) {
     lat->read("radar_s", c.latency.radar_s);
     lat->read("gyro_s", c.latency.gyro_s);

@@ -7,7 +7,7 @@
 //   vehicle: {model: warthog, ...}     # warthog (Bullet) or kinematic, plus config overrides
 //   sensors: {radar: {...}, gyro: {...}, gps: {...}, T_robot_gyro: POSE}
 //   (radar.T_robot_radar is a POSE too; the GPS antenna is gps.antenna_robot_m)
-//   simulation: {control_period_s, radar_workers, max_sim_time_s, latency: {radar_s, ...}}
+//   simulation: {control_period_s, radar_workers, radar_nice, max_sim_time_s, latency: {radar_s, ...}}
 //   phases:                            # a teach first; repeats come with the closed-loop issue
 //     - kind: teach
 //       pilot: {speed_mps: 1.0, lateral_offset_m: 0.0, wander_m: 0.03, distance_m: 0, ...}

@@ -106,6 +106,7 @@ TeachRig buildRig(const Scenario& sc, std::shared_ptr<SimWorld> sim_world, std::
   // Scans render in parallel on the pool's workers; unless the scenario says otherwise, each scan
   // then runs on one thread (the model's output does not depend on its thread count).
   if (workers > 1 && !sc.modules.radar_threads_set) radar.threads = 1;
+  radar.thread_nice = sc.simulation.radar_nice;
   for (int i = 0; i < workers; ++i) {
     rig.radars.push_back(std::make_unique<RadarAdapter>(radar, caster, world, seed));
   }

@@ -58,6 +58,8 @@ void SimulatorConfig::validate() const {
   checkPeriod(progress_period_s, "progress_period_s");
   checkConfig(radar_workers >= 0 && radar_workers <= 64, "radar_workers",
               "must be in [0, 64], got " + std::to_string(radar_workers));
+  checkConfig(radar_nice >= 0 && radar_nice <= 19, "radar_nice",
+              "must be in [0, 19], got " + std::to_string(radar_nice));
   try {
     latency.validate();
   } catch (const ConfigError& e) {
@@ -110,7 +112,8 @@ RunResult Simulator::run(const std::atomic<bool>* stop) {
     if (threaded && static_cast<int>(parts_.radars.size()) != config_.radar_workers) {
       throw ConfigError("radar_workers", "one radar model per render worker is needed");
     }
-    im.pool = std::make_unique<RenderPool>(std::move(parts_.radars), threaded, after_render_);
+    im.pool = std::make_unique<RenderPool>(std::move(parts_.radars), threaded, after_render_,
+                                           std::size_t{8}, config_.radar_nice);
   }
   // The truth history must cover the oldest window still needed: a scan plus latencies.
   const Time keep = scan_period + Time::fromSeconds(2.0 + lat.radar_s);

@@ -54,6 +54,13 @@ struct SimulatorConfig {
   /// control tick catches up with the physics twice as fast (short CI repeat: render waits of the
   /// simulation thread 1.7-2.1 s -> 0.8-1.1 s, real-time factor +5-8%, measured alternating).
   int radar_workers = 1;
+  /// Nice level of the radar's threads (render workers and the radar model's own workers;
+  /// sensors::lowerThreadPriority()), 0 = the default priority. The ray casting has slack until
+  /// its scan is due, while the physics, the commands and the Navigator's scan job are on the
+  /// critical path: at 19 the radar takes whatever core they leave free. Results do not depend on it.
+  /// Short CI repeat on 2 cores, 10 alternating pairs: median real-time factor 11.6x at 0, 13.0x
+  /// at 19 (identical metrics.json).
+  int radar_nice = 19;
   LatencyConfig latency;
   void validate() const;
 };

@@ -203,6 +203,7 @@ void RadarConfig::validate() const {
   checkConfig(streak_probability >= 0.0 && streak_probability <= 1.0, "streak_probability",
               "must be in [0, 1]");
   checkConfig(threads >= 1 && threads <= 256, "threads", "must be in [1, 256]");
+  checkConfig(thread_nice >= 0 && thread_nice <= 19, "thread_nice", "must be in [0, 19]");
 }
 
 RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
@@ -238,7 +239,7 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   strong_.resize(cast);
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
-  pool_ = std::make_unique<WorkerPool>(config_.threads);
+  pool_ = std::make_unique<WorkerPool>(config_.threads, config_.thread_nice);
   cast_scratch_.resize(static_cast<std::size_t>(pool_->size()));
   render_scratch_.resize(static_cast<std::size_t>(pool_->size()));
 }

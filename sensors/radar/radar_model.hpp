@@ -149,6 +149,9 @@ struct RadarConfig {
   double streak_level_db = 10.0;
 
   int threads = 2;  ///< Worker threads of scan() (results do not depend on it).
+  /// Nice level of the threads - 1 workers scan() starts (lowerThreadPriority(); 0: default
+  /// priority). The simulator sets it from SimulatorConfig::radar_nice; results do not depend on it.
+  int thread_nice = 0;
 
   int numBins() const;
   void validate() const;

@@ -1,5 +1,9 @@
 #include "sensors/radar/worker_pool.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 
 #include "autonomy/common/cpu_clock.hpp"
@@ -24,8 +28,21 @@ bool spinUntil(const Ready& ready) {
 
 }  // namespace
 
-WorkerPool::WorkerPool(int threads) : cpu_s_(static_cast<std::size_t>(std::max(1, threads)), 0.0) {
-  for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { loop(w); });
+bool lowerThreadPriority(int nice) {
+  if (nice <= 0) return true;
+  // PRIO_PROCESS with a thread id sets that thread's nice level only (setpriority(2), NOTES).
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  return setpriority(PRIO_PROCESS, tid, std::min(nice, 19)) == 0;
+}
+
+WorkerPool::WorkerPool(int threads, int nice)
+    : cpu_s_(static_cast<std::size_t>(std::max(1, threads)), 0.0) {
+  for (int w = 1; w < threads; ++w) {
+    threads_.emplace_back([this, w, nice] {
+      lowerThreadPriority(nice);
+      loop(w);
+    });
+  }
 }
 
 WorkerPool::~WorkerPool() {

@@ -8,6 +8,10 @@
 // Waiting threads (workers between runs, the caller at the end of a run) first spin for up to
 // kSpin before they sleep on a condition variable: waking a sleeping thread takes tens of
 // microseconds on a virtual machine, and a scan has two runs back to back.
+//
+// The workers can run at a lower scheduling priority than the caller (`nice`, Linux per-thread
+// nice levels): in the closed loop the radar has slack until its scan is due, while the physics
+// and the autonomy are on the critical path (sim/README.md, "Speed").
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -19,10 +23,16 @@
 
 namespace rtr::sensors {
 
+/// Lowers the calling thread's scheduling priority to nice level `nice` in [0, 19] (Linux nice
+/// levels are per thread; 19 runs it only when the other threads leave a core free). Results never
+/// depend on it. Returns false if the system refused (the thread then keeps its priority).
+bool lowerThreadPriority(int nice);
+
 class WorkerPool {
  public:
-  /// `threads` >= 1 threads in all: the caller of run() and threads - 1 started here.
-  explicit WorkerPool(int threads);
+  /// `threads` >= 1 threads in all: the caller of run() and threads - 1 started here, which run
+  /// at nice level `nice` (0: the default priority; see lowerThreadPriority()).
+  explicit WorkerPool(int threads, int nice = 0);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;

@@ -158,6 +158,8 @@ TEST_F(ScenarioFiles, OtherBadInput) {
             (dir_ / "model.yaml").string() + ":2:11: vehicle.model: expected warthog or kinematic, got \"tank\"");
   EXPECT_EQ(errorOf(write("lat.yaml", "world: world.yaml\nsimulation:\n  latency: {gps_s: -1}\nphases: [{kind: teach}]\n")),
             (dir_ / "lat.yaml").string() + ":3:3: simulation.latency.gps_s: must be in [0, 10] s, got -1");
+  EXPECT_EQ(errorOf(write("nice.yaml", "world: world.yaml\nsimulation: {radar_nice: 25}\nphases: [{kind: teach}]\n")),
+            (dir_ / "nice.yaml").string() + ":2:14: simulation.radar_nice: must be in [0, 19], got 25");
   EXPECT_EQ(errorOf(write("type.yaml", "world: world.yaml\nseed: abc\nphases: [{kind: teach}]\n")),
             (dir_ / "type.yaml").string() + ":2:1: seed: expected a non-negative integer, got \"abc\"");
 }

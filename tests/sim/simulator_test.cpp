@@ -302,6 +302,11 @@ TEST(Simulator, RejectsBadConfigNamingTheKey) {
   config = {};
   config.max_sim_time_s = 1e300;
   EXPECT_EQ(messageOf(config), "max_sim_time_s: must be in (0, 1e6] s, got 1e+300");
+  config = {};
+  config.radar_nice = 20;
+  EXPECT_EQ(messageOf(config), "radar_nice: must be in [0, 19], got 20");
+  config.radar_nice = -1;
+  EXPECT_EQ(messageOf(config), "radar_nice: must be in [0, 19], got -1");
 }
 
 }  // namespace

@@ -4,7 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -46,6 +52,48 @@ TEST(WorkerPool, RunsAfterTheWorkersFellAsleepStillStart) {
     pool.run(100, 4, [&](int, int i) { sum.fetch_add(i); });
     ASSERT_EQ(sum.load(), 99 * 100 / 2);
   }
+}
+
+// The nice level of the calling thread (Linux: per thread).
+int threadNice() {
+  errno = 0;
+  return getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)));
+}
+
+TEST(WorkerPool, WorkersRunAtTheRequestedNiceLevelAndTheCallerKeepsItsOwn) {
+  std::thread([] {  // a fresh thread, so the test runner's own priority is never touched
+    const int before = threadNice();
+    const int requested = std::max(before, 7);
+    WorkerPool pool(3, requested);
+    std::vector<std::atomic<int>> nice(3);
+    for (auto& n : nice) n.store(-100);
+    // Which worker runs which index depends on timing: each records its level whenever it runs.
+    // The workers sleep between the indices so that each of them gets some.
+    pool.run(60, 1, [&](int worker, int) {
+      nice[static_cast<std::size_t>(worker)] = threadNice();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    });
+    EXPECT_EQ(nice[0].load(), before);  // the caller
+    for (int w = 1; w < 3; ++w) {
+      EXPECT_EQ(nice[static_cast<std::size_t>(w)].load(), requested) << "worker " << w;
+    }
+    EXPECT_EQ(threadNice(), before);
+  }).join();
+}
+
+TEST(WorkerPool, LowerThreadPriorityChangesOnlyTheCallingThread) {
+  const int main_before = threadNice();
+  int inside = -100;
+  bool ok = false;
+  std::thread([&] {
+    ok = lowerThreadPriority(std::max(main_before, 12));
+    inside = threadNice();
+  }).join();
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(inside, std::max(main_before, 12));
+  EXPECT_EQ(threadNice(), main_before);
+  EXPECT_TRUE(lowerThreadPriority(0));  // 0: leave the priority as it is
+  EXPECT_EQ(threadNice(), main_before);
 }
 
 TEST(WorkerPool, ReportsTheCpuTimeOfTheWork) {
