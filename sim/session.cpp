@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -132,12 +133,22 @@ class NavigatorLink : public SensorConsumer {
       nav_.onRadar(scan);
     }
     if (points_ == nullptr) return;
-    char line[64];
+    // std::to_chars with a precision writes what printf's %.Nf writes ([charconv.to.chars]), at
+    // a fraction of its cost: this runs for every extracted point of every repeat scan, on the
+    // simulation thread (snprintf here was 2-3 % of a repeat's CPU).
+    std::string lines;
+    const auto put = [&lines](double v, int precision, char after) {
+      char buf[400];  // %.2f of the largest double is 313 characters: to_chars cannot fail
+      lines.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision).ptr);
+      lines.push_back(after);
+    };
     for (const Point& p : nav_.lastPoints().points) {
       const Vec3 q = T_robot_radar_ * p.xyz;
-      std::snprintf(line, sizeof line, "%.3f,%.2f,%.2f\n", scan.stamp.seconds(), q.x(), q.y());
-      *points_ << line;
+      put(scan.stamp.seconds(), 3, ',');
+      put(q.x(), 2, ',');
+      put(q.y(), 2, '\n');
     }
+    *points_ << lines;
   }
   void onGyro(const GyroSample& g) override {
     ScopedCpu cpu(gyro_cpu_s);
