@@ -1,5 +1,7 @@
 #include "sim/render_pool.hpp"
 
+#include <pthread.h>
+
 #include <cstdlib>
 
 #include "sensors/radar/worker_pool.hpp"
@@ -15,6 +17,7 @@ RenderPool::RenderPool(std::vector<std::unique_ptr<RadarSensor>> radars, bool th
   for (std::size_t w = 0; w < workers_.size(); ++w) {
     workers_[w].thread = std::thread([this, w, nice] {
       sensors::lowerThreadPriority(nice);
+      pthread_setname_np(pthread_self(), "rtr-render");  // for top -H, perf, gdb
       workerLoop(w);
     });
   }

@@ -4,6 +4,8 @@
 // carry from one scan to the next, so the tasks must not overlap or reorder, and the caller only
 // needs a result once its modelled latency has passed (DESIGN.md §6: independent work overlaps in time without
 // changing any result).
+#include <pthread.h>
+
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -46,6 +48,7 @@ class SerialWorker {
 
  private:
   void loop() {
+    pthread_setname_np(pthread_self(), "rtr-scanjob");  // for top -H, perf, gdb
     for (;;) {
       std::function<void()> job;
       {

@@ -1,5 +1,6 @@
 #include "sensors/radar/worker_pool.hpp"
 
+#include <pthread.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -40,6 +41,7 @@ WorkerPool::WorkerPool(int threads, int nice)
   for (int w = 1; w < threads; ++w) {
     threads_.emplace_back([this, w, nice] {
       lowerThreadPriority(nice);
+      pthread_setname_np(pthread_self(), "rtr-radar");  // for top -H, perf, gdb
       loop(w);
     });
   }
