@@ -140,6 +140,7 @@ void Navigator::stop() {
   finishLocalizations();
   localizer_.reset();
   repeat_map_.reset();
+  next_icp_map_ = {};  // after finishLocalizations(): it was built or never will be
   odometry_.reset();
   pending_.clear();
   T_teach_robot_loc_.reset();
@@ -233,8 +234,10 @@ void Navigator::onRepeatScan(const RadarScan& scan) {
   // the localizer, which only jobs use.
   auto process = [odometry = odometry_.get(), localizer = localizer_.get(),
                   T_robot_radar = config_.odometry.T_robot_radar,
-                  job = odometry_->prepareScan(last_points_, scan.stamp)]() mutable {
+                  job = odometry_->prepareScan(last_points_, scan.stamp),
+                  map = std::move(next_icp_map_)]() mutable {
     ScanOutcome out;
+    if (map.valid()) job.map = map.get();  // built before this job on the same thread
     out.odometry = odometry->solveScan(std::move(job));
     if (out.odometry.result.status == odometry::OdometryStatus::kOutOfOrder) return out;
     const std::vector<Vec3> xyz =
@@ -258,7 +261,9 @@ void Navigator::onRepeatScan(const RadarScan& scan) {
 }
 
 void Navigator::applyReadyScans(Time t, bool all) {
+  bool applied = false;
   while (!pending_.empty() && (all || pending_.front().ready <= t)) {
+    applied = true;
     std::future<ScanOutcome> ready = std::move(pending_.front().outcome);
     pending_.pop_front();  // first: a job that threw does not block the ones after it
     ScanOutcome outcome = ready.get();
@@ -278,6 +283,12 @@ void Navigator::applyReadyScans(Time t, bool all) {
         status_.state == NavigatorState::kRepeat) {
       halt(HaltReason::kLocalizationLost);
     }
+  }
+  // The next scan's map is now known: its kd-tree is built in the background meanwhile (the
+  // worker runs it before the next scan's job, which reads it; only applyScan() changes the map).
+  if (applied && localization_worker_) {
+    next_icp_map_ = localization_worker_->submit(
+        [odometry = odometry_.get()] { return odometry->buildIcpMap(); });
   }
 }
 

@@ -187,6 +187,9 @@ class Navigator {
   std::unique_ptr<control::PathTrackingMpc> mpc_;
   control::TeachPath control_path_;
   std::deque<PendingScan> pending_;
+  // The next repeat scan's ICP map, built on the background thread after the last applyScan()
+  // (invalid: none built; the scan's job then builds it).
+  std::future<std::shared_ptr<const odometry::IcpMap>> next_icp_map_;
   // The localization the MPC chains from (teach frame) and the odometry pose at its stamp.
   std::optional<SE3> T_teach_robot_loc_;
   SE3 T_odom_robot_loc_;

@@ -188,9 +188,19 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
   job.previous = scan_history_.back();
   job.guess = extrapolateState(gyroChain(job.previous, scan_stamp).back(), scan_stamp);
   job.priors = gyroPriors(cloud, job.previous, scan_stamp);
-  // A voxel of the first scans cannot have been observed more often than the map has scans.
-  job.persistence = std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
+  job.persistence = persistence();
   return job;
+}
+
+double RadarGyroOdometry::persistence() const {
+  return std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
+}
+
+std::shared_ptr<const IcpMap> RadarGyroOdometry::buildIcpMap() const {
+  // In place: the kd-tree refers to its own points, so an IcpMap is never moved.
+  return std::make_shared<const IcpMap>(map_.points(), config_.icp.line_radius_m,
+                                        config_.icp.line_eigen_ratio, map_.moments(),
+                                        persistence());
 }
 
 namespace {
@@ -241,9 +251,8 @@ ScanSolution RadarGyroOdometry::solveScan(ScanJob job) const {
   } else {
     job.priors.previous = &job.previous;
     out.result.gyro_used = job.priors.gyro_dpsi_rad.has_value();
-    const IcpMap icp_map(map_.points(), config_.icp.line_radius_m, config_.icp.line_eigen_ratio,
-                         map_.moments(), job.persistence);
-    out.icp = solveIcp(points, icp_map, job.guess, job.priors, config_.icp);
+    const std::shared_ptr<const IcpMap> icp_map = job.map ? job.map : buildIcpMap();
+    out.icp = solveIcp(points, *icp_map, job.guess, job.priors, config_.icp);
     out.result.iterations = out.icp->iterations;
     out.result.matched_ratio = out.icp->matched_ratio;
     out.result.cost = out.icp->cost;
@@ -251,6 +260,7 @@ ScanSolution RadarGyroOdometry::solveScan(ScanJob job) const {
     if (out.result.accepted()) out.estimate = out.icp->state;
   }
   job.priors.previous = nullptr;  // the job moves: no pointer into it survives
+  job.map.reset();                // used: the next scan registers against an updated map
   out.job = std::move(job);
   return out;
 }

@@ -13,6 +13,7 @@
 // result and the estimator continues on its prior (the gyro/constant-velocity prediction); the map
 // is only updated from accepted scans. Nothing here throws or prints after construction.
 #include <deque>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -112,6 +113,9 @@ struct ScanJob {
   TrajectoryState guess;
   IcpPriors priors;           ///< gyro and bias terms; `previous` is set by solveScan()
   double persistence = 0.0;
+  /// The map to register against, from buildIcpMap() after the last applyScan(); null:
+  /// solveScan() builds it (the same map either way).
+  std::shared_ptr<const IcpMap> map;
 };
 
 /// A solved ScanJob, for applyScan().
@@ -138,6 +142,11 @@ class RadarGyroOdometry {
   /// applyScan() changes. One scan at a time: apply a scan before the next one is prepared.
   ScanJob prepareScan(const PointCloud& points_radar, Time scan_stamp) const;
   ScanSolution solveScan(ScanJob job) const;
+  /// The ICP map of the next scan (the kd-tree and voxel moments of the sliding map as the last
+  /// applyScan() left it), for ScanJob::map. Reads what solveScan() reads, so it may run on
+  /// another thread until the next applyScan(): the Navigator builds it on its background thread
+  /// while the commands go on, which takes it off the path from a scan's arrival to its result.
+  std::shared_ptr<const IcpMap> buildIcpMap() const;
   /// Installs the scan's state, updates the map and re-applies the gyro samples received since
   /// the scan's stamp on top of the new state.
   OdometryResult applyScan(const ScanSolution& solution);
@@ -168,6 +177,9 @@ class RadarGyroOdometry {
   /// last stamps bound the window of the mean gyro rate (eq. (8)).
   IcpPriors gyroPriors(const PointCloud& cloud, const TrajectoryState& previous,
                        Time scan_stamp) const;
+  /// The ICP's persistence cap for the next scan: a voxel of the first scans cannot have been
+  /// observed more often than the map has scans.
+  double persistence() const;
 
   OdometryConfig config_;
   VoxelMap map_;

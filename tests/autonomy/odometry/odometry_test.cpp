@@ -54,8 +54,10 @@ struct RunResult {
 
 // Feeds `scans` scans at 4 Hz and 100 Hz gyro samples (each scan after its last azimuth). With
 // `apply_after` > 0 each scan is prepared and solved when it arrives but applied only after that
-// many more gyro samples, as the Navigator does when it solves scans on another thread.
-RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int apply_after = 0) {
+// many more gyro samples, as the Navigator does when it solves scans on another thread; with
+// `prebuilt_map` too, each scan registers against the map buildIcpMap() made after the last apply.
+RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int apply_after = 0,
+              bool prebuilt_map = false) {
   static const Slalom truth;
   const eval::SyntheticScene scene = eval::makeYardScene(51, 40.0);
   const SE3 T_robot_radar(SO3(), Vec3(0.1, 0.0, 1.2));
@@ -67,9 +69,11 @@ RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int appl
   Time next_gyro = Time{};
   const SE3 T_first = truth.pose(spec.scanStamp(t0));
   std::optional<ScanSolution> pending;
+  std::shared_ptr<const IcpMap> next_map;
   int samples_since_scan = 0;
   auto applyPending = [&] {
     if (pending) out.results.push_back(odo.applyScan(*pending));
+    if (pending && prebuilt_map) next_map = odo.buildIcpMap();
     pending.reset();
   };
   for (int i = 0; i < scans; ++i) {
@@ -96,7 +100,9 @@ RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int appl
     if (i == drop_scan) cloud.points.clear();
     if (apply_after > 0) {
       applyPending();  // one scan at a time
-      pending = odo.solveScan(odo.prepareScan(cloud, stamp));
+      ScanJob job = odo.prepareScan(cloud, stamp);
+      job.map = std::move(next_map);
+      pending = odo.solveScan(std::move(job));
       samples_since_scan = 0;
     } else {
       out.results.push_back(odo.onRadar(cloud, stamp));
@@ -321,6 +327,24 @@ TEST(RadarGyroOdometry, AScanAppliedAfterLaterGyroSamplesEndsInTheSameState) {
     }
     EXPECT_EQ(now.final_pose, later.final_pose) << apply_after;
   }
+}
+
+TEST(RadarGyroOdometry, AMapBuiltAfterTheLastApplyGivesTheSameResultsAsOneBuiltInTheSolve) {
+  OdometryConfig cfg = robotConfig(true);
+  cfg.icp.persistence_points = 3.0;  // the map's weights depend on the scan count: it must match
+  const RunResult inline_map = run(cfg, 12, -1, 10);
+  const RunResult prebuilt = run(cfg, 12, -1, 10, true);
+  ASSERT_EQ(inline_map.results.size(), prebuilt.results.size());
+  for (std::size_t i = 0; i < inline_map.results.size(); ++i) {
+    const OdometryResult& a = inline_map.results[i];
+    const OdometryResult& b = prebuilt.results[i];
+    EXPECT_EQ(a.status, b.status) << i;
+    EXPECT_EQ(a.iterations, b.iterations) << i;
+    EXPECT_EQ(a.cost, b.cost) << i;
+    EXPECT_EQ(a.T_world_robot.matrix(), b.T_world_robot.matrix()) << i;
+    EXPECT_EQ(a.velocity, b.velocity) << i;
+  }
+  EXPECT_EQ(inline_map.final_pose, prebuilt.final_pose);
 }
 
 TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
