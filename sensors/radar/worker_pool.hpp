@@ -11,7 +11,7 @@
 //
 // The workers can run at a lower scheduling priority than the caller (`nice`, Linux per-thread
 // nice levels): in the closed loop the radar has slack until its scan is due, while the physics
-// and the autonomy are on the critical path (sim/README.md, "Speed").
+// and the autonomy are on the critical path (SimulatorConfig::radar_nice).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
