@@ -136,17 +136,18 @@ class NavigatorLink : public SensorConsumer {
     // std::to_chars with a precision writes what printf's %.Nf writes ([charconv.to.chars]), at
     // a fraction of its cost: this runs for every extracted point of every repeat scan, on the
     // simulation thread (snprintf here was 2-3 % of a repeat's CPU).
-    std::string lines;
-    const auto put = [&lines](double v, int precision, char after) {
+    std::string lines, stamp;
+    const auto put = [](std::string& out, double v, int precision, char after) {
       char buf[400];  // %.2f of the largest double is 313 characters: to_chars cannot fail
-      lines.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision).ptr);
-      lines.push_back(after);
+      out.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision).ptr);
+      out.push_back(after);
     };
+    put(stamp, scan.stamp.seconds(), 3, ',');
     for (const Point& p : nav_.lastPoints().points) {
       const Vec3 q = T_robot_radar_ * p.xyz;
-      put(scan.stamp.seconds(), 3, ',');
-      put(q.x(), 2, ',');
-      put(q.y(), 2, '\n');
+      lines += stamp;
+      put(lines, q.x(), 2, ',');
+      put(lines, q.y(), 2, '\n');
     }
     *points_ << lines;
   }

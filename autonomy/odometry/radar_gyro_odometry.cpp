@@ -188,19 +188,16 @@ ScanJob RadarGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp)
   job.previous = scan_history_.back();
   job.guess = extrapolateState(gyroChain(job.previous, scan_stamp).back(), scan_stamp);
   job.priors = gyroPriors(cloud, job.previous, scan_stamp);
-  job.persistence = persistence();
   return job;
 }
 
-double RadarGyroOdometry::persistence() const {
-  return std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
-}
-
 std::shared_ptr<const IcpMap> RadarGyroOdometry::buildIcpMap() const {
+  // A voxel of the first scans cannot have been observed more often than the map has scans.
+  const double persistence =
+      std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
   // In place: the kd-tree refers to its own points, so an IcpMap is never moved.
   return std::make_shared<const IcpMap>(map_.points(), config_.icp.line_radius_m,
-                                        config_.icp.line_eigen_ratio, map_.moments(),
-                                        persistence());
+                                        config_.icp.line_eigen_ratio, map_.moments(), persistence);
 }
 
 namespace {

@@ -112,7 +112,6 @@ struct ScanJob {
   /// estimate at its stamp when it arrived (what is reported for it).
   TrajectoryState guess;
   IcpPriors priors;           ///< gyro and bias terms; `previous` is set by solveScan()
-  double persistence = 0.0;
   /// The map to register against, from buildIcpMap() after the last applyScan(); null:
   /// solveScan() builds it (the same map either way).
   std::shared_ptr<const IcpMap> map;
@@ -177,9 +176,6 @@ class RadarGyroOdometry {
   /// last stamps bound the window of the mean gyro rate (eq. (8)).
   IcpPriors gyroPriors(const PointCloud& cloud, const TrajectoryState& previous,
                        Time scan_stamp) const;
-  /// The ICP's persistence cap for the next scan: a voxel of the first scans cannot have been
-  /// observed more often than the map has scans.
-  double persistence() const;
 
   OdometryConfig config_;
   VoxelMap map_;

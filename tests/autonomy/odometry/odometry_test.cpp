@@ -124,6 +124,13 @@ RunResult run(const OdometryConfig& cfg, int scans, int drop_scan = -1, int appl
   return out;
 }
 
+// One scan of a yard scene (seeded by `seed`, 30 m) from a robot standing at the origin, taken
+// from t = 0.
+PointCloud standingScan(std::uint64_t seed) {
+  const eval::SyntheticScene scene = eval::makeYardScene(seed, 30.0);
+  return eval::renderPointScan(scene, [](Time) { return SE3(); }, Time{}, eval::ScanSpec{});
+}
+
 OdometryConfig robotConfig(bool gyro) {
   OdometryConfig cfg;
   cfg.T_robot_radar = SE3(SO3(), Vec3(0.1, 0.0, 1.2));
@@ -270,12 +277,9 @@ TEST(RadarGyroOdometry, FailedScanIsReportedAndEstimatorContinues) {
 TEST(RadarGyroOdometry, GyroExtrapolationFollowsTheRate) {
   // One scan, then 1 s of gyro at 0.3 rad/s: the yaw of the extrapolated state integrates it.
   RadarGyroOdometry odo(robotConfig(true));
-  const eval::SyntheticScene scene = eval::makeYardScene(52, 30.0);
-  eval::ScanSpec spec;
-  const PointCloud cloud = eval::renderPointScan(
-      scene, [](Time) { return SE3(); }, Time{}, spec);
+  const PointCloud cloud = standingScan(52);
   odo.onGyro({Time{}, Vec3(0, 0, 0.0)});
-  const auto r = odo.onRadar(cloud, spec.scanStamp(Time{}));
+  const auto r = odo.onRadar(cloud, eval::ScanSpec{}.scanStamp(Time{}));
   ASSERT_EQ(r.status, OdometryStatus::kInitialized);
   for (int k = 13; k <= 112; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.3)});
   const Time t = Time::fromMillis(1120);
@@ -289,11 +293,8 @@ TEST(RadarGyroOdometry, RadarSilenceKeepsExtrapolatingWithBoundedMemory) {
   // 30 s of gyro without a scan (3000 samples, beyond the 2000 buffered): the state keeps
   // integrating the rate, and queries in the recent past still interpolate.
   RadarGyroOdometry odo(robotConfig(true));
-  const eval::SyntheticScene scene = eval::makeYardScene(54, 30.0);
-  eval::ScanSpec spec;
-  const PointCloud cloud = eval::renderPointScan(
-      scene, [](Time) { return SE3(); }, Time{}, spec);
-  ASSERT_EQ(odo.onRadar(cloud, spec.scanStamp(Time{})).status, OdometryStatus::kInitialized);
+  const PointCloud cloud = standingScan(54);
+  ASSERT_EQ(odo.onRadar(cloud, eval::ScanSpec{}.scanStamp(Time{})).status, OdometryStatus::kInitialized);
   for (int k = 13; k <= 3012; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.05)});
   EXPECT_NEAR(odo.T_world_robot(Time::fromMillis(30120)).yaw(), 0.05 * 29.99, 1e-3);
   EXPECT_NEAR(odo.T_world_robot(Time::fromMillis(30000)).yaw(), 0.05 * 29.87, 1e-3);
@@ -309,6 +310,21 @@ TEST(RadarGyroOdometry, Deterministic) {
   }
 }
 
+// Every scan's result and the final pose bit for bit the same.
+void expectSameRun(const RunResult& a, const RunResult& b, const std::string& label) {
+  ASSERT_EQ(a.results.size(), b.results.size()) << label;
+  for (std::size_t i = 0; i < a.results.size(); ++i) {
+    const OdometryResult &x = a.results[i], &y = b.results[i];
+    EXPECT_EQ(x.status, y.status) << label << ", scan " << i;
+    EXPECT_EQ(x.iterations, y.iterations) << label << ", scan " << i;
+    EXPECT_EQ(x.cost, y.cost) << label << ", scan " << i;
+    EXPECT_EQ(x.T_world_robot.matrix(), y.T_world_robot.matrix()) << label << ", scan " << i;
+    EXPECT_EQ(x.velocity, y.velocity) << label << ", scan " << i;
+    EXPECT_EQ(x.gyro_bias_radps, y.gyro_bias_radps) << label << ", scan " << i;
+  }
+  EXPECT_EQ(a.final_pose, b.final_pose) << label;
+}
+
 TEST(RadarGyroOdometry, AScanAppliedAfterLaterGyroSamplesEndsInTheSameState) {
   // Solved at once but applied 10 gyro samples (100 ms) later, or only when the next scan
   // arrives (30 > the 25 samples between scans): the samples that arrived meanwhile extrapolated
@@ -317,15 +333,7 @@ TEST(RadarGyroOdometry, AScanAppliedAfterLaterGyroSamplesEndsInTheSameState) {
   const RunResult now = run(robotConfig(true), 12);
   for (int apply_after : {10, 30}) {
     const RunResult later = run(robotConfig(true), 12, -1, apply_after);
-    ASSERT_EQ(now.results.size(), later.results.size()) << apply_after;
-    for (std::size_t i = 0; i < now.results.size(); ++i) {
-      const OdometryResult &a = now.results[i], &b = later.results[i];
-      EXPECT_EQ(a.status, b.status) << apply_after << " " << i;
-      EXPECT_EQ(a.T_world_robot.matrix(), b.T_world_robot.matrix()) << apply_after << " " << i;
-      EXPECT_EQ(a.velocity, b.velocity) << apply_after << " " << i;
-      EXPECT_EQ(a.gyro_bias_radps, b.gyro_bias_radps) << apply_after << " " << i;
-    }
-    EXPECT_EQ(now.final_pose, later.final_pose) << apply_after;
+    expectSameRun(now, later, "apply_after " + std::to_string(apply_after));
   }
 }
 
@@ -334,25 +342,12 @@ TEST(RadarGyroOdometry, AMapBuiltAfterTheLastApplyGivesTheSameResultsAsOneBuiltI
   cfg.icp.persistence_points = 3.0;  // the map's weights depend on the scan count: it must match
   const RunResult inline_map = run(cfg, 12, -1, 10);
   const RunResult prebuilt = run(cfg, 12, -1, 10, true);
-  ASSERT_EQ(inline_map.results.size(), prebuilt.results.size());
-  for (std::size_t i = 0; i < inline_map.results.size(); ++i) {
-    const OdometryResult& a = inline_map.results[i];
-    const OdometryResult& b = prebuilt.results[i];
-    EXPECT_EQ(a.status, b.status) << i;
-    EXPECT_EQ(a.iterations, b.iterations) << i;
-    EXPECT_EQ(a.cost, b.cost) << i;
-    EXPECT_EQ(a.T_world_robot.matrix(), b.T_world_robot.matrix()) << i;
-    EXPECT_EQ(a.velocity, b.velocity) << i;
-  }
-  EXPECT_EQ(inline_map.final_pose, prebuilt.final_pose);
+  expectSameRun(inline_map, prebuilt, "prebuilt map");
 }
 
 TEST(RadarGyroOdometry, OutOfOrderScanIsIgnored) {
   RadarGyroOdometry odo(robotConfig(false));
-  const eval::SyntheticScene scene = eval::makeYardScene(53, 30.0);
-  eval::ScanSpec spec;
-  const PointCloud cloud = eval::renderPointScan(
-      scene, [](Time) { return SE3(); }, Time{}, spec);
+  const PointCloud cloud = standingScan(53);
   ASSERT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kInitialized);
   EXPECT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kOutOfOrder);
   // Applied later, an ignored scan still reports the estimate of when it arrived.
@@ -368,10 +363,7 @@ TEST(RadarGyroOdometry, OutOfOrderScanAppliedLateReportsTheStateOfWhenItArrived)
   // With the gyro the newest state moves on between prepare and apply: the ignored scan still
   // reports the velocity (and pose) it was prepared with, not the newer ones.
   RadarGyroOdometry odo(robotConfig(true));
-  const eval::SyntheticScene scene = eval::makeYardScene(53, 30.0);
-  eval::ScanSpec spec;
-  const PointCloud cloud = eval::renderPointScan(
-      scene, [](Time) { return SE3(); }, Time{}, spec);
+  const PointCloud cloud = standingScan(53);
   for (int k = 0; k <= 25; ++k) odo.onGyro({Time::fromMillis(10 * k), Vec3(0, 0, 0.0)});
   ASSERT_EQ(odo.onRadar(cloud, Time::fromMillis(125)).status, OdometryStatus::kInitialized);
   const ScanJob job = odo.prepareScan(cloud, Time::fromMillis(100));
