@@ -2,8 +2,10 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
+#include <IpUtils.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -12,7 +14,36 @@
 #include "autonomy/common/cpu_clock.hpp"
 #include "autonomy/control/ipopt_adapter.hpp"
 
+// Ipopt's clocks. Ipopt 3.11 (Debian bookworm's coinor-libipopt1v5) reads Ipopt::CpuTime() and
+// Ipopt::SysTime() at the start and the end of every timed task of every iteration
+// (IpTimedTask.hpp), and both are getrusage(RUSAGE_SELF) (IpUtils.cpp): a system call that sums
+// the CPU time of all the process's threads, about 2 us each on the development VM and 20-25 % of
+// a warm solve here (`rtr mpc track --path figure8`: mean solve 1.49 -> 1.15 ms with the clocks
+// below, the same commands). Nothing here reads Ipopt's timing statistics (PathTrackingMpc times
+// its solves itself, for reporting only) and max_cpu_time stays at its default of 1e6 s, so the
+// two are defined again: CpuTime() is the monotonic clock (vDSO, no system call; an upper bound
+// of the CPU time, so max_cpu_time keeps its meaning), SysTime() is 0. Defined in the executable,
+// they interpose the shared library's (ELF symbol interposition: libipopt calls them through its
+// PLT); they live in this file because it is always linked when Ipopt is.
+namespace {
+std::atomic<std::uint64_t> g_ipopt_clock_reads{0};
+}  // namespace
+
+namespace Ipopt {
+
+Number CpuTime() {
+  g_ipopt_clock_reads.fetch_add(1, std::memory_order_relaxed);
+  return std::chrono::duration<Number>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Number SysTime() { return 0.0; }
+
+}  // namespace Ipopt
+
 namespace rtr::control {
+
+std::uint64_t ipoptClockReads() { return g_ipopt_clock_reads.load(std::memory_order_relaxed); }
+
 namespace {
 
 // Ipopt 3.11 with MUMPS keeps global state: one solve per process at a time.

@@ -16,6 +16,7 @@
 // Determinism: the solve never depends on time (no CPU-time limit); solve_time_ms is measured with
 // a steady clock for reporting only. Not thread-safe with itself; solves of all instances in one
 // process are serialised (Ipopt 3.11 with MUMPS is not thread-safe).
+#include <cstdint>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -113,5 +114,10 @@ class PathTrackingMpc {
   MpcConfig config_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// How many times Ipopt has read this project's replacement of its CPU clock (all threads; see
+/// path_tracking_mpc.cpp, "Ipopt's clocks"). A solve that leaves it unchanged means the
+/// replacement is not in effect: results are the same, the solves only slower.
+std::uint64_t ipoptClockReads();
 
 }  // namespace rtr::control

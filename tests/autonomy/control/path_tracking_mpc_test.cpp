@@ -171,6 +171,17 @@ TEST(PathTrackingMpc, ResultsAreDeterministic) {
   }
 }
 
+// Ipopt's getrusage() clocks are replaced by path_tracking_mpc.cpp's (a quarter of a warm solve):
+// if the library's own were still called (a -Bsymbolic build, a clock inlined in a new Ipopt),
+// results would not change, only the speed, so the replacement is checked by its read count.
+TEST(PathTrackingMpc, IpoptReadsTheProjectsClockNotGetrusage) {
+  const std::uint64_t before = ipoptClockReads();
+  const TrackingReport r = run("straight", SE2());
+  ASSERT_TRUE(r.reached_end);
+  // Ipopt times each solve and each of its steps: several reads per solve.
+  EXPECT_GE(ipoptClockReads() - before, 4 * r.steps.size());
+}
+
 TEST(PathTrackingMpc, ConfigErrorsNameTheKey) {
   MpcConfig config;
   config.model.horizon = 1;
