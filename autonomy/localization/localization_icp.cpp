@@ -27,7 +27,8 @@ void IcpConfig::validate() const {
   checkConfig(surface_tangent_sigma_m >= point_sigma_m, "surface_tangent_sigma_m", "must be >= point_sigma_m");
 }
 
-IcpTarget::IcpTarget(std::vector<Vec2> points, const IcpConfig& c) : tree_(std::move(points)) {
+IcpTarget::IcpTarget(std::vector<Vec2> points, const IcpConfig& c)
+    : grid_(points, kGridCellM), tree_(std::move(points)) {
   const double inv_var = 1.0 / (c.point_sigma_m * c.point_sigma_m);
   const Mat2 isotropic = Mat2::Identity() * inv_var;
   information_.assign(tree_.size(), isotropic);
@@ -54,7 +55,10 @@ IcpTarget::IcpTarget(std::vector<Vec2> points, const IcpConfig& c) : tree_(std::
 
 // d(T exp(xi) q)/dxi = C [I, perp(q)] at xi = 0; e = m - T q flips the sign.
 Eigen::Matrix<double, 2, 3> pointResidualJacobian(const SE2& T, const Vec2& q) {
-  const Mat2& C = T.rotation().matrix();
+  return pointResidualJacobian(T.rotation().matrix(), q);
+}
+
+Eigen::Matrix<double, 2, 3> pointResidualJacobian(const Mat2& C, const Vec2& q) {
   Eigen::Matrix<double, 2, 3> J;
   J.leftCols<2>() = -C;
   J.col(2) = -C * Vec2(-q.y(), q.x());
@@ -82,15 +86,19 @@ Normal linearise(const IcpTarget& submap, std::span<const Vec2> scan, const SE2&
                  const Mat3& Q_inv, const IcpConfig& c, double max_pair_m) {
   Normal n;
   const CauchyLoss loss(c.cauchy_k);
+  // T's rotation matrix once per pass, not twice per point (SO2 keeps an angle: a sin and a cos
+  // per matrix()); the same arithmetic as T * q.
+  const Mat2 C = T.rotation().matrix();
+  const Vec2& t = T.translation();
   for (const Vec2& q : scan) {
-    const Vec2 p = T * q;
-    const auto nn = submap.tree().nearest(p, max_pair_m);
+    const Vec2 p = C * q + t;
+    const auto nn = submap.nearest(p, max_pair_m);
     if (!nn) continue;
     const Vec2 e = submap.tree().point(nn->index) - p;
     const Mat2& W = submap.information(nn->index);
     const double s = e.dot(W * e);
     const double w = loss.weight(s);
-    const Eigen::Matrix<double, 2, 3> J = pointResidualJacobian(T, q);
+    const Eigen::Matrix<double, 2, 3> J = pointResidualJacobian(C, q);
     n.H.noalias() += w * J.transpose() * W * J;
     n.b.noalias() += w * J.transpose() * (W * e);
     n.cost += loss.cost(s);

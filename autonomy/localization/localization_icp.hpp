@@ -17,6 +17,7 @@
 #include <span>
 
 #include "autonomy/common/kdtree.hpp"
+#include "autonomy/common/nearest_grid.hpp"
 #include "autonomy/common/se2.hpp"
 
 namespace rtr::localization {
@@ -59,12 +60,22 @@ class IcpTarget {
   IcpTarget(std::vector<Vec2> points, const IcpConfig& config);
   const KdTree<2>& tree() const { return tree_; }
   std::size_t size() const { return tree_.size(); }
+  /// The closest submap point within `max_distance` (m): KdTree<2>::nearest's result by a grid
+  /// (NearestGrid2), about twice as fast for the ICP's pairing queries.
+  std::optional<KdTree<2>::Neighbour> nearest(const Vec2& p, double max_distance) const {
+    return grid_.nearest(p, max_distance);
+  }
   /// R_j^-1 of a residual paired with point i (m^-2).
   const Mat2& information(int i) const { return information_[static_cast<std::size_t>(i)]; }
   /// Points modelled as lying on a line.
   int linearPoints() const { return linear_points_; }
 
+  /// Cell side of the pairing grid (m): about the pairing distances (1-2 m); it changes only
+  /// the speed, never a pairing.
+  static constexpr double kGridCellM = 1.0;
+
  private:
+  NearestGrid2 grid_;  // before tree_: built from the points before the tree takes them
   KdTree<2> tree_;
   std::vector<Mat2> information_;
   int linear_points_ = 0;
@@ -85,6 +96,8 @@ struct IcpResult {
 /// Jacobian of the point residual e = m - T exp(xi) q with respect to xi at xi = 0:
 /// -C [I, (-q_y, q_x)^T] (2 x 3).
 Eigen::Matrix<double, 2, 3> pointResidualJacobian(const SE2& T, const Vec2& q);
+/// The same from T's rotation matrix C (the Jacobian does not depend on T's translation).
+Eigen::Matrix<double, 2, 3> pointResidualJacobian(const Mat2& C, const Vec2& q);
 
 /// The prior residual e_pose = Log(T_prior^-1 T) and its Jacobian with respect to a right
 /// perturbation of T: J_r^-1(e_pose) (Barfoot 2017 §7.1.5, restricted to SE(2)).

@@ -1,0 +1,106 @@
+#include "autonomy/common/nearest_grid.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+
+namespace rtr {
+namespace {
+
+// Grids above this many cells get coarser cells instead (4 MB of cell offsets at most).
+constexpr double kMaxCells = 1 << 20;
+// A point is filed by floor((x - origin) / cell): rounding can put one a hair on the other side
+// of a cell border, so the distance to unvisited cells is trusted only up to this margin (m).
+constexpr double kBorderMargin = 1e-9;
+
+}  // namespace
+
+NearestGrid2::NearestGrid2(const std::vector<Point>& points, double cell_m) {
+  if (!(cell_m > 0.0)) throw std::invalid_argument("NearestGrid2: cell_m must be > 0");
+  if (points.empty()) return;
+  Point lo = points.front(), hi = points.front();
+  for (const Point& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Point extent = hi - lo;
+  const double cells = (extent.x() / cell_m + 1.0) * (extent.y() / cell_m + 1.0);
+  if (cells > kMaxCells) cell_m *= std::sqrt(cells / kMaxCells);
+  cell_m_ = cell_m;
+  inv_cell_ = 1.0 / cell_m;
+  origin_ = lo;
+  nx_ = static_cast<int>(std::floor(extent.x() * inv_cell_)) + 1;
+  ny_ = static_cast<int>(std::floor(extent.y() * inv_cell_)) + 1;
+  // Counting sort by cell, stable: within a cell the points keep their input order.
+  std::vector<int> cell_of(points.size());
+  start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point rel = (points[i] - origin_) * inv_cell_;
+    const int ix = std::min(nx_ - 1, static_cast<int>(rel.x()));  // rel >= 0: truncation = floor
+    const int iy = std::min(ny_ - 1, static_cast<int>(rel.y()));
+    cell_of[i] = iy * nx_ + ix;
+    ++start_[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  points_.resize(points.size());
+  index_.resize(points.size());
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::uint32_t slot = fill[static_cast<std::size_t>(cell_of[i])]++;
+    points_[slot] = points[i];
+    index_[slot] = static_cast<int>(i);
+  }
+}
+
+void NearestGrid2::visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const {
+  const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+  for (std::uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
+    const double d2 = (points_[i] - q).squaredNorm();
+    if (d2 < best_d2 || (d2 == best_d2 && index_[i] < best)) {
+      best_d2 = d2;
+      best = index_[i];
+    }
+  }
+}
+
+std::optional<NearestGrid2::Neighbour> NearestGrid2::nearest(const Point& q,
+                                                              double max_distance) const {
+  if (points_.empty()) return std::nullopt;
+  const double max_d2 = max_distance * max_distance;
+  // Nothing within reach of the grid's box: no cell to visit.
+  const Point box_hi = origin_ + Point(nx_, ny_) * cell_m_;
+  const Point outside = (origin_ - q).cwiseMax(q - box_hi).cwiseMax(0.0);
+  if (outside.squaredNorm() > max_d2) return std::nullopt;
+  const Point rel = (q - origin_) * inv_cell_;
+  const int cx = static_cast<int>(std::floor(rel.x())), cy = static_cast<int>(std::floor(rel.y()));
+  // A candidate must be within max_distance (<= max_d2 accepted, as KdTree<2>::nearest).
+  double best_d2 = max_d2;
+  int best = INT_MAX;
+  for (int k = 0;; ++k) {
+    // Ring k: the cells at Chebyshev distance k from the query's cell, clipped to the grid.
+    const int x_lo = cx - k, x_hi = cx + k, y_lo = cy - k, y_hi = cy + k;
+    const int ix0 = std::max(x_lo, 0), ix1 = std::min(x_hi, nx_ - 1);
+    for (int iy = std::max(y_lo, 0); iy <= std::min(y_hi, ny_ - 1); ++iy) {
+      if (iy == y_lo || iy == y_hi) {
+        for (int ix = ix0; ix <= ix1; ++ix) visitCell(ix, iy, q, best_d2, best);
+      } else {
+        if (x_lo >= 0 && x_lo < nx_) visitCell(x_lo, iy, q, best_d2, best);
+        if (x_hi >= 0 && x_hi < nx_) visitCell(x_hi, iy, q, best_d2, best);
+      }
+    }
+    if (x_lo <= 0 && y_lo <= 0 && x_hi >= nx_ - 1 && y_hi >= ny_ - 1) break;  // all visited
+    // Every unvisited point lies outside the block of rings 0..k: at least `inner` away. Stop
+    // once that is farther than the best (strictly: an equally distant point of lower index
+    // would win) or than max_distance (best_d2 starts there).
+    const double inner =
+        std::min({q.x() - (origin_.x() + x_lo * cell_m_), origin_.x() + (x_hi + 1) * cell_m_ - q.x(),
+                  q.y() - (origin_.y() + y_lo * cell_m_), origin_.y() + (y_hi + 1) * cell_m_ - q.y()}) -
+        kBorderMargin;
+    if (inner > 0.0 && inner * inner > best_d2) break;
+  }
+  if (best == INT_MAX) return std::nullopt;
+  return Neighbour{best, best_d2};
+}
+
+}  // namespace rtr

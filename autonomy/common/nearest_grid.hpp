@@ -1,0 +1,49 @@
+#pragma once
+// NearestGrid2: exact nearest-neighbour queries within a maximum distance over a fixed set of 2-D
+// points, by a uniform grid of square cells (points sorted by cell, compressed-row layout).
+//
+// Why not only KdTree<2>: the localization pairs every scan point with its closest submap point
+// within a pairing distance of 1-2 m, about 6 passes of 1000-2000 points per scan against a submap
+// built once and used for several scans. The tree descends to the true nearest point first and
+// backtracks; the grid looks at the query's cell and then at rings of cells around it, and stops
+// as soon as no unvisited cell can hold a closer point, or none within the distance.
+//
+// Result: the closest point within max_distance (squared distance <= max_distance^2), the same
+// as KdTree<2>::nearest. Of points at exactly the same squared distance the lowest index is
+// returned (the tree returns the first one its traversal meets: they differ only on exact ties).
+// Queries are const and thread-safe.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "autonomy/common/kdtree.hpp"
+
+namespace rtr {
+
+class NearestGrid2 {
+ public:
+  using Point = Eigen::Vector2d;
+  using Neighbour = KdTree<2>::Neighbour;
+
+  /// `cell_m`: cell side (m, > 0). About the typical pairing distance: smaller cells mean more
+  /// empty cells to step over for a query with no point near it, larger ones more points per cell.
+  NearestGrid2(const std::vector<Point>& points, double cell_m);
+
+  std::size_t size() const { return points_.size(); }
+  /// The closest point within `max_distance` (m), if any.
+  std::optional<Neighbour> nearest(const Point& query, double max_distance) const;
+
+ private:
+  // Visits the points of cell (ix, iy) (inside the grid), keeping the closest in (best_d2, best).
+  void visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const;
+
+  double cell_m_ = 1.0, inv_cell_ = 1.0;
+  Point origin_ = Point::Zero();  // lower corner of cell (0, 0)
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_;  // nx * ny + 1: points of cell c are [start_[c], start_[c+1])
+  std::vector<Point> points_;         // in cell order
+  std::vector<int> index_;            // index_[i]: the input index of points_[i]
+};
+
+}  // namespace rtr
