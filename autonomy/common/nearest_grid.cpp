@@ -16,15 +16,16 @@ constexpr double kBorderMargin = 1e-9;
 
 }  // namespace
 
-NearestGrid2::NearestGrid2(const std::vector<Point>& points, double cell_m) {
-  if (!(cell_m > 0.0)) throw std::invalid_argument("NearestGrid2: cell_m must be > 0");
+template <int Dim>
+NearestGrid<Dim>::NearestGrid(const std::vector<Point>& points, double cell_m) {
+  if (!(cell_m > 0.0)) throw std::invalid_argument("NearestGrid: cell_m must be > 0");
   if (points.empty()) return;
-  Point lo = points.front(), hi = points.front();
+  Eigen::Vector2d lo = points.front().template head<2>(), hi = lo;
   for (const Point& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+    lo = lo.cwiseMin(p.template head<2>());
+    hi = hi.cwiseMax(p.template head<2>());
   }
-  const Point extent = hi - lo;
+  const Eigen::Vector2d extent = hi - lo;
   const double cells = (extent.x() / cell_m + 1.0) * (extent.y() / cell_m + 1.0);
   if (cells > kMaxCells) cell_m *= std::sqrt(cells / kMaxCells);
   cell_m_ = cell_m;
@@ -36,7 +37,7 @@ NearestGrid2::NearestGrid2(const std::vector<Point>& points, double cell_m) {
   std::vector<int> cell_of(points.size());
   start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point rel = (points[i] - origin_) * inv_cell_;
+    const Eigen::Vector2d rel = (points[i].template head<2>() - origin_) * inv_cell_;
     const int ix = std::min(nx_ - 1, static_cast<int>(rel.x()));  // rel >= 0: truncation = floor
     const int iy = std::min(ny_ - 1, static_cast<int>(rel.y()));
     cell_of[i] = iy * nx_ + ix;
@@ -53,7 +54,8 @@ NearestGrid2::NearestGrid2(const std::vector<Point>& points, double cell_m) {
   }
 }
 
-void NearestGrid2::visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const {
+template <int Dim>
+void NearestGrid<Dim>::visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const {
   const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
   for (std::uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
     const double d2 = (points_[i] - q).squaredNorm();
@@ -64,15 +66,17 @@ void NearestGrid2::visitCell(int ix, int iy, const Point& q, double& best_d2, in
   }
 }
 
-std::optional<NearestGrid2::Neighbour> NearestGrid2::nearest(const Point& q,
-                                                              double max_distance) const {
+template <int Dim>
+std::optional<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::nearest(
+    const Point& q, double max_distance) const {
   if (points_.empty()) return std::nullopt;
   const double max_d2 = max_distance * max_distance;
   // Nothing within reach of the grid's box: no cell to visit.
-  const Point box_hi = origin_ + Point(nx_, ny_) * cell_m_;
-  const Point outside = (origin_ - q).cwiseMax(q - box_hi).cwiseMax(0.0);
+  const Eigen::Vector2d q2 = q.template head<2>();
+  const Eigen::Vector2d box_hi = origin_ + Eigen::Vector2d(nx_, ny_) * cell_m_;
+  const Eigen::Vector2d outside = (origin_ - q2).cwiseMax(q2 - box_hi).cwiseMax(0.0);
   if (outside.squaredNorm() > max_d2) return std::nullopt;
-  const Point rel = (q - origin_) * inv_cell_;
+  const Eigen::Vector2d rel = (q2 - origin_) * inv_cell_;
   const int cx = static_cast<int>(std::floor(rel.x())), cy = static_cast<int>(std::floor(rel.y()));
   // A candidate must be within max_distance (<= max_d2 accepted, as KdTree<2>::nearest).
   double best_d2 = max_d2;
@@ -102,5 +106,8 @@ std::optional<NearestGrid2::Neighbour> NearestGrid2::nearest(const Point& q,
   if (best == INT_MAX) return std::nullopt;
   return Neighbour{best, best_d2};
 }
+
+template class NearestGrid<2>;
+template class NearestGrid<3>;
 
 }  // namespace rtr

@@ -61,7 +61,7 @@ class IcpTarget {
   const KdTree<2>& tree() const { return tree_; }
   std::size_t size() const { return tree_.size(); }
   /// The closest submap point within `max_distance` (m): KdTree<2>::nearest's result by a grid
-  /// (NearestGrid2), about twice as fast for the ICP's pairing queries.
+  /// (NearestGrid2), faster for the ICP's pairing queries.
   std::optional<KdTree<2>::Neighbour> nearest(const Vec2& p, double max_distance) const {
     return grid_.nearest(p, max_distance);
   }

@@ -78,7 +78,8 @@ Vec3 pointError(const Vec3& p_map, const Vec3& p_robot, const SE3& T,
 
 IcpMap::IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
                std::vector<PointMoments> moments, double persistence_points)
-    : tree_(std::move(points)),
+    : grid_(points, kGridCellM),
+      tree_(std::move(points)),
       radius_m_(line_radius_m),
       eigen_ratio_(line_eigen_ratio),
       moments_(std::move(moments)),
@@ -180,7 +181,7 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
       have_pose = true;
     }
     const Vec3 p_world = pose.T_world_robot * pt.p_robot;
-    const auto nn = tree.nearest(p_world, pairing_m);
+    const auto nn = map.nearest(p_world, pairing_m);
     if (!nn) continue;
     const Mat3& P = map.projection(nn->index);
     const Vec3 e = P * pointError(tree.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);

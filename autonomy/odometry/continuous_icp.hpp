@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "autonomy/common/kdtree.hpp"
+#include "autonomy/common/nearest_grid.hpp"
 #include "autonomy/odometry/voxel_map.hpp"
 #include "autonomy/odometry/wnoa_trajectory.hpp"
 
@@ -142,6 +143,14 @@ class IcpMap {
   IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
          std::vector<PointMoments> moments = {}, double persistence_points = 0.0);
   const KdTree<3>& tree() const { return tree_; }
+  /// The closest map point within `max_distance` (m): KdTree<3>::nearest's result by a grid
+  /// (NearestGrid3), faster for the ICP's pairing queries.
+  std::optional<KdTree<3>::Neighbour> nearest(const Vec3& p, double max_distance) const {
+    return grid_.nearest(p, max_distance);
+  }
+  /// Cell side of the pairing grid (m): about the final pairing distance; it changes only the
+  /// speed, never a pairing.
+  static constexpr double kGridCellM = 1.0;
   /// P_m: I, or I - l l^T for a point on a line (eq. (9)).
   const Mat3& projection(int index) const;
   /// The line direction at the point, or zero when it is not on a line.
@@ -150,6 +159,7 @@ class IcpMap {
   double weight(int index) const;
 
  private:
+  NearestGrid3 grid_;  // before tree_: built from the points before the tree takes them
   KdTree<3> tree_;
   double radius_m_, eigen_ratio_;
   std::vector<PointMoments> moments_;

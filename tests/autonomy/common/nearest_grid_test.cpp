@@ -78,6 +78,32 @@ TEST(NearestGrid2, MatchesBruteForceAndTheKdTreeOnClusteredPoints) {
   EXPECT_GT(missed, 2000);
 }
 
+// 3-D points thin in z (the odometry's sliding map): the plane grid bounds the distance from
+// below, so the 3-D nearest point is still found exactly.
+TEST(NearestGrid3, MatchesBruteForceAndTheKdTreeOnPointsSpreadInHeight) {
+  Rng rng = makeRng(4, "test/nearest_grid3");
+  std::vector<Eigen::Vector3d> pts;
+  for (const Vec2& p : clusteredPoints(rng, 50, 25)) pts.emplace_back(p.x(), p.y(), rng.uniform(-2.0, 2.0));
+  const KdTree<3> tree(pts);
+  const NearestGrid3 grid(pts, 1.0);
+  int found = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Eigen::Vector3d q = n % 2 == 0
+        ? Eigen::Vector3d(pts[rng.below(pts.size())] + Eigen::Vector3d(rng.normal(0.0, 0.5), rng.normal(0.0, 0.5), rng.normal(0.0, 1.0)))
+        : Eigen::Vector3d(rng.uniform(-65, 65), rng.uniform(-65, 65), rng.uniform(-3, 3));
+    const double max_distance = rng.uniform(0.2, 5.0);
+    const auto got = grid.nearest(q, max_distance);
+    const auto expected = tree.nearest(q, max_distance);
+    ASSERT_EQ(got.has_value(), expected.has_value()) << n;
+    if (!got) continue;
+    ++found;
+    EXPECT_EQ(got->index, expected->index) << n;
+    EXPECT_EQ(got->squared_distance, expected->squared_distance);
+  }
+  EXPECT_GT(found, 1500);
+  EXPECT_LT(found, 3900);
+}
+
 TEST(NearestGrid2, AcceptsAPointExactlyAtTheMaximumDistanceLikeTheKdTree) {
   const std::vector<Vec2> pts{{0.0, 0.0}, {10.0, 0.0}};
   const NearestGrid2 grid(pts, 1.0);
