@@ -98,8 +98,9 @@ std::optional<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::nearest(
     // once that is farther than the best (strictly: an equally distant point of lower index
     // would win) or than max_distance (best_d2 starts there).
     const double inner =
-        std::min({q.x() - (origin_.x() + x_lo * cell_m_), origin_.x() + (x_hi + 1) * cell_m_ - q.x(),
-                  q.y() - (origin_.y() + y_lo * cell_m_), origin_.y() + (y_hi + 1) * cell_m_ - q.y()}) -
+        std::min(
+            {q.x() - (origin_.x() + x_lo * cell_m_), origin_.x() + (x_hi + 1) * cell_m_ - q.x(),
+             q.y() - (origin_.y() + y_lo * cell_m_), origin_.y() + (y_hi + 1) * cell_m_ - q.y()}) -
         kBorderMargin;
     if (inner > 0.0 && inner * inner > best_d2) break;
   }

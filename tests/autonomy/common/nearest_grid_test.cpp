@@ -26,7 +26,8 @@ std::vector<Vec2> clusteredPoints(Rng& rng, int clusters, int per_cluster) {
       pts.push_back(centre + Vec2(rng.normal(0.0, spread), rng.normal(0.0, spread)));
     }
   }
-  for (int i = 0; i < clusters; ++i) pts.push_back(Vec2(rng.uniform(-60, 60), rng.uniform(-60, 60)));
+  for (int i = 0; i < clusters; ++i)
+    pts.push_back(Vec2(rng.uniform(-60, 60), rng.uniform(-60, 60)));
   return pts;
 }
 
@@ -53,10 +54,10 @@ TEST(NearestGrid2, MatchesBruteForceAndTheKdTreeOnClusteredPoints) {
     ASSERT_EQ(grid.size(), pts.size());
     for (int n = 0; n < 3000; ++n) {
       // Near the points (matched), anywhere (often unmatched), and beyond the grid's box.
-      const Vec2 q = n % 3 == 0   ? pts[rng.below(pts.size())] +
-                                      Vec2(rng.normal(0.0, 0.5), rng.normal(0.0, 0.5))
-                     : n % 3 == 1 ? Vec2(rng.uniform(-65, 65), rng.uniform(-65, 65))
-                                  : Vec2(rng.uniform(-75, 75), rng.uniform(-75, 75));
+      const Vec2 q =
+          n % 3 == 0 ? pts[rng.below(pts.size())] + Vec2(rng.normal(0.0, 0.5), rng.normal(0.0, 0.5))
+          : n % 3 == 1 ? Vec2(rng.uniform(-65, 65), rng.uniform(-65, 65))
+                       : Vec2(rng.uniform(-75, 75), rng.uniform(-75, 75));
       const double max_distance = rng.uniform(0.1, 4.0);
       const auto expected = bruteForce(pts, q, max_distance);
       const auto got = grid.nearest(q, max_distance);
@@ -83,14 +84,18 @@ TEST(NearestGrid2, MatchesBruteForceAndTheKdTreeOnClusteredPoints) {
 TEST(NearestGrid3, MatchesBruteForceAndTheKdTreeOnPointsSpreadInHeight) {
   Rng rng = makeRng(4, "test/nearest_grid3");
   std::vector<Eigen::Vector3d> pts;
-  for (const Vec2& p : clusteredPoints(rng, 50, 25)) pts.emplace_back(p.x(), p.y(), rng.uniform(-2.0, 2.0));
+  for (const Vec2& p : clusteredPoints(rng, 50, 25))
+    pts.emplace_back(p.x(), p.y(), rng.uniform(-2.0, 2.0));
   const KdTree<3> tree(pts);
   const NearestGrid3 grid(pts, 1.0);
   int found = 0;
   for (int n = 0; n < 4000; ++n) {
-    const Eigen::Vector3d q = n % 2 == 0
-        ? Eigen::Vector3d(pts[rng.below(pts.size())] + Eigen::Vector3d(rng.normal(0.0, 0.5), rng.normal(0.0, 0.5), rng.normal(0.0, 1.0)))
-        : Eigen::Vector3d(rng.uniform(-65, 65), rng.uniform(-65, 65), rng.uniform(-3, 3));
+    const Eigen::Vector3d q =
+        n % 2 == 0
+            ? Eigen::Vector3d(pts[rng.below(pts.size())] + Eigen::Vector3d(rng.normal(0.0, 0.5),
+                                                                           rng.normal(0.0, 0.5),
+                                                                           rng.normal(0.0, 1.0)))
+            : Eigen::Vector3d(rng.uniform(-65, 65), rng.uniform(-65, 65), rng.uniform(-3, 3));
     const double max_distance = rng.uniform(0.2, 5.0);
     const auto got = grid.nearest(q, max_distance);
     const auto expected = tree.nearest(q, max_distance);
