@@ -154,6 +154,10 @@ void readAutonomyConfig(const YamlReader& r, navigation::NavigatorConfig& c) {
   if (auto l = r.optionalChild("localization")) readLocalization(*l, c.localization);
   if (auto m = r.optionalChild("mpc")) readMpc(*m, c.mpc);
   if (auto n = r.optionalChild("navigator")) {
+    double odometry_s = c.odometry_latency.seconds();
+    if (n->read("odometry_latency_s", odometry_s, Range<double>::between(0.0, 2.0))) {
+      c.odometry_latency = Time::fromSeconds(odometry_s);
+    }
     double latency_s = c.localization_latency.seconds();
     if (n->read("localization_latency_s", latency_s, Range<double>::between(0.0, 2.0))) {
       c.localization_latency = Time::fromSeconds(latency_s);

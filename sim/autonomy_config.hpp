@@ -25,7 +25,7 @@
 //     mpc:          {weights: {position, heading, v, w, dv, dw}, model: {horizon, dt_s, lag_alpha,
 //                    v_max_mps, w_max_radps, corridor_m}, speed: {target_mps, min_mps, end_ramp_m,
 //                    yaw_rate_budget_radps}, feedforward, warm_start, max_iterations}
-//     navigator:    {localization_latency_s, goal_tolerance_m}
+//     navigator:    {odometry_latency_s, localization_latency_s, goal_tolerance_m}
 //
 // The robot's extrinsics (T_robot_radar, the gyro's rotation) are not here: the stack is given the
 // same calibration the simulated sensors are mounted with (sensors.radar.T_robot_radar,

@@ -34,8 +34,10 @@ void NavigatorConfig::validate() const {
   localization.validate();
   mpc.validate();
   checkConfig(control_period.ns > 0, "navigator.control_period", "must be positive");
-  checkConfig(localization_latency.ns >= 0, "navigator.localization_latency",
-              "must not be negative");
+  checkConfig(odometry_latency.ns >= 0, "navigator.odometry_latency", "must not be negative");
+  checkConfig(localization_latency >= odometry_latency, "navigator.localization_latency",
+              "must not be shorter than navigator.odometry_latency (the localization starts from "
+              "the scan's odometry)");
   checkConfig(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0,
               "navigator.goal_tolerance_m", "must be a positive number of metres");
 }
@@ -224,71 +226,106 @@ void Navigator::onTeachScan(const PointCloud& points) {
 }
 
 void Navigator::onRepeatScan(const RadarScan& scan) {
-  // One scan at a time in the odometry: the previous scan's result is used now at the latest.
-  // This keeps at most one job in flight, which is what makes it safe: the job reads the sliding
+  // One scan at a time in the odometry: the previous scan's results are used now at the latest.
+  // This keeps at most one scan in flight, which is what makes it safe: its jobs read the sliding
   // map that only applyScan() changes.
   applyReadyScans(last_message_, true);
   const Time delivered =
       scan.azimuth_stamps.empty() ? scan.stamp : scan.azimuth_stamps.back();
-  // The job owns its inputs; it reads the odometry's map, which only applyScan() changes, and
-  // the localizer, which only jobs use.
-  auto process = [odometry = odometry_.get(), localizer = localizer_.get(),
-                  T_robot_radar = config_.odometry.T_robot_radar,
-                  job = odometry_->prepareScan(last_points_, scan.stamp),
-                  map = std::move(next_icp_map_)]() mutable {
-    ScanOutcome out;
+  PendingScan p;
+  p.odometry_ready = delivered + config_.odometry_latency;
+  p.localization_ready = delivered + config_.localization_latency;
+  p.solution = std::make_shared<odometry::ScanSolution>();
+  // The jobs own their inputs; the odometry job reads the odometry's map, which only applyScan()
+  // changes, and the localization job the localizer, which only jobs use. The worker runs them
+  // in order, so the localization job sees the solution the odometry job wrote.
+  auto solve = [odometry = odometry_.get(), solution = p.solution,
+                job = odometry_->prepareScan(last_points_, scan.stamp),
+                map = std::move(next_icp_map_)]() mutable {
     if (map.valid()) job.map = map.get();  // built before this job on the same thread
-    out.odometry = odometry->solveScan(std::move(job));
-    if (out.odometry.result.status == odometry::OdometryStatus::kOutOfOrder) return out;
-    const std::vector<Vec3> xyz =
-        robotFramePoints(out.odometry.job.cloud, T_robot_radar, out.odometry);
-    localization::LocalizationInput input;
-    input.stamp = out.odometry.job.stamp;
-    input.T_odom_robot = out.odometry.estimate.T_world_robot;
-    input.points_robot = xyz;
-    out.localization = localizer->localize(input);
-    return out;
+    *solution = odometry->solveScan(std::move(job));
   };
-  std::future<ScanOutcome> outcome;
+  auto localize = [localizer = localizer_.get(), T_robot_radar = config_.odometry.T_robot_radar,
+                   solution = p.solution]() -> std::optional<localization::LocalizationResult> {
+    const odometry::ScanSolution& odo = *solution;
+    if (odo.result.status == odometry::OdometryStatus::kOutOfOrder) return std::nullopt;
+    const std::vector<Vec3> xyz = robotFramePoints(odo.job.cloud, T_robot_radar, odo);
+    localization::LocalizationInput input;  // views xyz
+    input.stamp = odo.job.stamp;
+    input.T_odom_robot = odo.estimate.T_world_robot;
+    input.points_robot = xyz;
+    return localizer->localize(input);
+  };
   if (localization_worker_) {
-    outcome = localization_worker_->submit(std::move(process));
+    p.odometry = localization_worker_->submit(std::move(solve));
+    p.localization = localization_worker_->submit(std::move(localize));
   } else {
-    std::promise<ScanOutcome> done;
-    done.set_value(process());
-    outcome = done.get_future();
+    std::promise<void> solved;
+    solve();
+    solved.set_value();
+    p.odometry = solved.get_future();
+    std::promise<std::optional<localization::LocalizationResult>> localized;
+    localized.set_value(localize());
+    p.localization = localized.get_future();
   }
-  pending_.push_back({delivered + config_.localization_latency, std::move(outcome)});
+  pending_.push_back(std::move(p));
 }
 
 void Navigator::applyReadyScans(Time t, bool all) {
   bool applied = false;
-  while (!pending_.empty() && (all || pending_.front().ready <= t)) {
-    applied = true;
-    std::future<ScanOutcome> ready = std::move(pending_.front().outcome);
+  while (!pending_.empty()) {
+    PendingScan& p = pending_.front();
+    if (!p.T_odom_robot) {
+      if (!all && p.odometry_ready > t) break;
+      applied = true;
+      if (!applyOdometry(p)) {
+        pending_.pop_front();  // ignored by the odometry: no localization either
+        continue;
+      }
+    }
+    if (!all && p.localization_ready > t) break;
+    std::future<std::optional<localization::LocalizationResult>> ready = std::move(p.localization);
+    const SE3 T_odom_robot = *p.T_odom_robot;
     pending_.pop_front();  // first: a job that threw does not block the ones after it
-    ScanOutcome outcome = ready.get();
-    const odometry::OdometryResult odo = odometry_->applyScan(outcome.odometry);
-    status_.last_odometry = odo;
-    if (!outcome.localization) continue;  // the odometry ignored the scan (out of order)
-    if (!odo.accepted()) ++status_.odometry_failures;
-    const localization::LocalizationResult& result = *outcome.localization;
-    if (result.status != localization::LocalizationResult::Status::kLocalized) {
-      ++status_.localization_failures;
-    }
-    status_.last_localization = result;
-    // The prior-only estimate of a poor match is still the best one (the odometry chained).
-    T_teach_robot_loc_ = result.T_world_robot;
-    T_odom_robot_loc_ = odo.T_world_robot;
-    if (result.status == localization::LocalizationResult::Status::kLost &&
-        status_.state == NavigatorState::kRepeat) {
-      halt(HaltReason::kLocalizationLost);
-    }
+    const std::optional<localization::LocalizationResult> result = ready.get();
+    if (result) applyLocalization(*result, T_odom_robot);
   }
   // The next scan's map is now known: its kd-tree is built in the background meanwhile (the
-  // worker runs it before the next scan's job, which reads it; only applyScan() changes the map).
+  // worker runs it before the next scan's jobs, which read it; only applyScan() changes the map).
   if (applied && localization_worker_) {
     next_icp_map_ = localization_worker_->submit(
         [odometry = odometry_.get()] { return odometry->buildIcpMap(); });
+  }
+}
+
+bool Navigator::applyOdometry(PendingScan& p) {
+  std::future<void> solved = std::move(p.odometry);
+  try {
+    solved.get();
+  } catch (...) {
+    pending_.pop_front();  // a job that threw does not block the ones after it
+    throw;
+  }
+  const odometry::OdometryResult odo = odometry_->applyScan(*p.solution);
+  status_.last_odometry = odo;
+  if (odo.status == odometry::OdometryStatus::kOutOfOrder) return false;
+  if (!odo.accepted()) ++status_.odometry_failures;
+  p.T_odom_robot = odo.T_world_robot;
+  return true;
+}
+
+void Navigator::applyLocalization(const localization::LocalizationResult& result,
+                                  const SE3& T_odom_robot) {
+  if (result.status != localization::LocalizationResult::Status::kLocalized) {
+    ++status_.localization_failures;
+  }
+  status_.last_localization = result;
+  // The prior-only estimate of a poor match is still the best one (the odometry chained).
+  T_teach_robot_loc_ = result.T_world_robot;
+  T_odom_robot_loc_ = T_odom_robot;
+  if (result.status == localization::LocalizationResult::Status::kLost &&
+      status_.state == NavigatorState::kRepeat) {
+    halt(HaltReason::kLocalizationLost);
   }
 }
 

@@ -22,11 +22,12 @@
 //            it as an intervention. resumeRepeat() (after the robot was brought back) re-enters
 //            kRepeat at the closest vertex; stop() returns to kIdle.
 //
-// Compute latency is modelled, never measured: in a repeat, a scan's odometry and localization
-// results become usable `localization_latency` after the scan's last azimuth (the time the driver
-// delivered it), or when the next scan arrives if that is sooner; a command before then still
-// chains from the previous scan's state, extrapolated by the gyro. Both run on a background
-// thread meanwhile (background_localization), with the same results as inline. Solve times
+// Compute latency is modelled, never measured: in a repeat, a scan's odometry result becomes
+// usable `odometry_latency` after the scan's last azimuth (the time the driver delivered it), its
+// localization `localization_latency` after it, or both when the next scan arrives if that is
+// sooner; a command before then still chains from the previous state (the last localization,
+// the odometry since, extrapolated by the gyro). Both run on a background thread meanwhile
+// (background_localization), with the same results as inline. Solve times
 // reported by the MPC are for reporting only. Nothing here reads a clock; same messages -> identical commands.
 // Map-file errors throw mapping::MapStoreError from startTeach/startRepeat (not per message).
 #include <deque>
@@ -58,13 +59,18 @@ struct NavigatorConfig {
   /// Control period (REFERENCE.md §1.5: the MPC runs at 10 Hz). command() calls closer than this
   /// to the last solve repeat the last command.
   Time control_period = Time::fromMillis(100);
-  /// Modelled time from a repeat scan's delivery (last azimuth) to its odometry and localization
-  /// results (extraction, odometry and localization ICP): 100 ms, a conservative bound for the
-  /// published stack's per-scan processing on a laptop CPU at 4 Hz (the scan period is 250 ms).
-  /// A scan's results are used when the next scan arrives at the latest (the odometry takes one
-  /// scan at a time), so a latency above the scan period acts as one scan period. In a teach the
+  /// Modelled time from a repeat scan's delivery (last azimuth) to its odometry result
+  /// (extraction and the radar-gyro ICP): 100 ms, a conservative bound for the published stack's
+  /// per-scan odometry on a laptop CPU at 4 Hz (the scan period is 250 ms). In a teach the
   /// odometry is used at once (nothing is driven from it).
-  Time localization_latency = Time::fromMillis(100);
+  Time odometry_latency = Time::fromMillis(100);
+  /// Modelled time from a repeat scan's delivery to its localization result (the localization
+  /// ICP against the teach submap, which starts from the scan's odometry): 200 ms. The published
+  /// stack localizes in its own thread behind the odometry, and its controller chains the latest
+  /// localization with the odometry since, as command() does here. At least odometry_latency.
+  /// A scan's results are used when the next scan arrives at the latest (the odometry takes one
+  /// scan at a time), so a latency above the scan period acts as one scan period.
+  Time localization_latency = Time::fromMillis(200);
   /// Runs each repeat scan's odometry ICP and localization on a background thread while the
   /// caller goes on (the results are used only when their time comes, so they are the same
   /// either way; false runs them inside onRadar()).
@@ -154,15 +160,14 @@ class Navigator {
   static control::TeachPath controlPathOf(const mapping::TeachMap& map);
 
  private:
-  /// What the background worker makes of one repeat scan: the odometry's solution and, unless
-  /// the odometry ignored the scan, its localization.
-  struct ScanOutcome {
-    odometry::ScanSolution odometry;
-    std::optional<localization::LocalizationResult> localization;
-  };
+  /// What the background worker makes of one repeat scan, in two jobs: the odometry's solution
+  /// and, unless the odometry ignored the scan, its localization (started from that solution).
   struct PendingScan {
-    Time ready;
-    std::future<ScanOutcome> outcome;  // computed, or being computed
+    Time odometry_ready, localization_ready;
+    std::shared_ptr<odometry::ScanSolution> solution;  // written by the odometry job
+    std::future<void> odometry;                        // the odometry job has run
+    std::future<std::optional<localization::LocalizationResult>> localization;
+    std::optional<SE3> T_odom_robot;  // set when the odometry is applied: the chain's anchor
   };
   /// The points of a scan in the robot frame at the scan's stamp, each moved from its azimuth's
   /// pose on the trajectory the odometry solved (the same motion compensation as its map).
@@ -173,6 +178,9 @@ class Navigator {
   void onRepeatScan(const RadarScan& scan);
   /// Applies the odometry and localization of the pending scans ready by t (all with `all`).
   void applyReadyScans(Time t, bool all = false);
+  /// Applies a pending scan's odometry; false when the odometry ignored the scan (out of order).
+  bool applyOdometry(PendingScan& p);
+  void applyLocalization(const localization::LocalizationResult& result, const SE3& T_odom_robot);
   /// Waits until no scan is being processed (before the localizer is reset or destroyed).
   void finishLocalizations();
   void halt(HaltReason reason);

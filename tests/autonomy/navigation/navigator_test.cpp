@@ -187,9 +187,8 @@ struct Repeat {
 };
 
 Repeat repeat(const SE3& T_start, double duration_s, std::uint64_t seed,
-              bool background_localization = true) {
+              bool background_localization = true, NavigatorConfig cfg = robotConfig()) {
   Repeat r;
-  NavigatorConfig cfg = robotConfig();
   cfg.background_localization = background_localization;
   Navigator nav(cfg);
   nav.startRepeat(teach().map_path);
@@ -369,6 +368,7 @@ TEST(Navigator, BackgroundLocalizationGivesTheSameCommands) {
 
 TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
   NavigatorConfig cfg = robotConfig();
+  cfg.odometry_latency = Time::fromMillis(120);
   cfg.localization_latency = Time::fromMillis(120);
   Navigator nav(cfg);
   nav.startRepeat(teach().map_path);
@@ -395,6 +395,51 @@ TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
   const VelocityCommand again = nav.command(delivered + Time::fromMillis(150));
   EXPECT_EQ(again.v_mps, after.v_mps);
   EXPECT_EQ(nav.status().mpc_solves, 1);
+}
+
+// The odometry and the localization of a scan have their own latencies: at the odometry's the
+// odometry state is the scan's (the gyro extrapolation restarts from it) but nothing is localized
+// yet, so nothing drives; at the localization's the first command moves the robot.
+TEST(Navigator, OdometryResultIsUsedBeforeTheLocalizationResult) {
+  NavigatorConfig cfg = robotConfig();
+  cfg.odometry_latency = Time::fromMillis(60);
+  cfg.localization_latency = Time::fromMillis(180);
+  Navigator nav(cfg);
+  nav.startRepeat(teach().map_path);
+  const eval::ScanSpec spec;
+  Rng rng = makeRng(5, "test/navigation_radar");
+  for (int k = 0; k <= 25; ++k) nav.onGyro({Time::fromMillis(10 * k), Vec3::Zero()});
+  const RadarScan scan = eval::renderPolarScan(
+      scene(), [](Time) { return kStart * kTRobotRadar; }, Time{}, spec, rng);
+  nav.onRadar(scan);
+  const Time delivered = scan.azimuth_stamps.back();
+  nav.update(delivered + Time::fromMillis(59));
+  EXPECT_FALSE(nav.status().last_odometry);
+  nav.update(delivered + Time::fromMillis(60));
+  ASSERT_TRUE(nav.status().last_odometry);
+  EXPECT_TRUE(nav.status().last_odometry->accepted());
+  EXPECT_FALSE(nav.status().last_localization);
+  EXPECT_EQ(nav.command(delivered + Time::fromMillis(179)).v_mps, 0.0);
+  EXPECT_EQ(nav.status().mpc_solves, 0);
+  const VelocityCommand after = nav.command(delivered + Time::fromMillis(180));
+  ASSERT_TRUE(nav.status().last_localization);
+  EXPECT_EQ(nav.status().last_localization->status,
+            localization::LocalizationResult::Status::kLocalized);
+  EXPECT_EQ(nav.status().mpc_solves, 1);
+  EXPECT_GT(after.v_mps, 0.0);
+}
+
+// Equal latencies: each scan's odometry and localization are used together, whether the jobs run
+// on the background thread or inside onRadar() (the split into two jobs changes nothing then).
+TEST(Navigator, EqualLatenciesGiveTheSameCommandsInlineAndInTheBackground) {
+  NavigatorConfig cfg = robotConfig();
+  cfg.localization_latency = cfg.odometry_latency;
+  const Repeat a = repeat(kStart, 8.0, 4, true, cfg), b = repeat(kStart, 8.0, 4, false, cfg);
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    ASSERT_EQ(a.commands[i].v_mps, b.commands[i].v_mps) << i;
+    ASSERT_EQ(a.commands[i].w_radps, b.commands[i].w_radps) << i;
+  }
 }
 
 TEST(Navigator, IdleHaltsAndTeachRefusesAnExistingMap) {
@@ -426,6 +471,15 @@ TEST(Navigator, BadConfigNamesTheKey) {
   cfg = robotConfig();
   cfg.goal_tolerance_m = -1.0;
   EXPECT_THROW(Navigator{cfg}, ConfigError);
+  cfg = robotConfig();
+  cfg.localization_latency = cfg.odometry_latency - Time::fromMillis(1);
+  try {
+    Navigator nav(cfg);
+    FAIL() << "a localization before its odometry was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navigator.localization_latency"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("odometry_latency"), std::string::npos);
+  }
 }
 
 }  // namespace
