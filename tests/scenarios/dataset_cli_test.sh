@@ -34,6 +34,9 @@ expect "run: bad localization icp value" 1 "rtr: error: scenarios/ci/short_repea
   "$rtr" run scenarios/ci/short_repeat.yaml --set autonomy.localization.icp.converged_rotation_rad=0 -o "$tmp/g"
 expect "run: bad odometry icp value" 1 "rtr: error: scenarios/ci/short_repeat.yaml: autonomy.odometry.icp.cauchy_k: must be positive" \
   "$rtr" run scenarios/ci/short_repeat.yaml --set autonomy.odometry.icp.cauchy_k=-1 -o "$tmp/h"
+# The localization starts from the scan's odometry: its latency cannot be the shorter one.
+expect "run: localization before odometry" 1 "rtr: error: scenarios/ci/short_repeat.yaml: autonomy.navigator.localization_latency: must not be shorter than navigator.odometry_latency (the localization starts from the scan's odometry)" \
+  "$rtr" run scenarios/ci/short_repeat.yaml --set autonomy.navigator.odometry_latency_s=0.3 -o "$tmp/i"
 "$rtr" dataset scenarios/ci/short_teach.yaml >/dev/null 2>&1
 [[ $? == 2 ]] && echo "ok: -o is required (exit 2)" || { echo "FAIL: missing -o is not a usage error"; fail=1; }
 for f in "$tmp"/*; do [[ -e $f ]] && { echo "FAIL: left behind: $f"; fail=1; }; done

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "autonomy/common/cpu_clock.hpp"
+#include "autonomy/common/nearest_grid.hpp"
 #include "autonomy/localization/localizer.hpp"
 #include "autonomy/mapping/map_store.hpp"
 #include "sim/planar_teach.hpp"
@@ -69,7 +70,8 @@ class BenchLocalizationCommand : public Command {
     const localization::LocalizerConfig config;
     localization::Localizer loc(map, config);
     double raw_points = 0.0;
-    std::vector<double> ms, wall_ms, baseline_ms, scan_points, iterations, submap_points;
+    std::vector<double> ms, wall_ms, baseline_ms, grid_ms, scan_points, iterations, submap_points;
+    bool same_pairs = true;
     int localized = 0;
     double se_lateral = 0.0;
     const mapping::TeachPath true_path = [&] {
@@ -106,9 +108,23 @@ class BenchLocalizationCommand : public Command {
         for (const Vec2& q : thinned) found += tree.nearest(T * q, config.icp.final_max_pair_m).has_value();
         baseline_ms.push_back(1e3 * threadCpuSeconds() - b0);
         raw_points += static_cast<double>(found);  // keeps the pass from being optimised away
+        // The same pass through the grid the ICP pairs with (NearestGrid2), then a check (not
+        // timed) that it pairs every point with the same submap point as the tree.
+        const NearestGrid2 grid(std::vector<Vec2>(s.points.begin(), s.points.end()),
+                                localization::IcpTarget::kGridCellM);
+        const double g0 = 1e3 * threadCpuSeconds();
+        int found_grid = 0;
+        for (const Vec2& q : thinned) found_grid += grid.nearest(T * q, config.icp.final_max_pair_m).has_value();
+        grid_ms.push_back(1e3 * threadCpuSeconds() - g0);
+        same_pairs = same_pairs && found_grid == found;
+        for (const Vec2& q : thinned) {
+          const auto a = grid.nearest(T * q, config.icp.final_max_pair_m);
+          const auto b = tree.nearest(T * q, config.icp.final_max_pair_m);
+          same_pairs = same_pairs && a.has_value() == b.has_value() && (!a || a->index == b->index);
+        }
       }
     }
-    const double med = median(ms), base = median(baseline_ms);
+    const double med = median(ms), base = median(baseline_ms), grid_base = median(grid_ms);
     nlohmann::json j = {{"bench", "localization"},
                         {"scans", n},
                         {"median_ms", med},
@@ -125,6 +141,9 @@ class BenchLocalizationCommand : public Command {
                         {"lateral_rmse_m", std::sqrt(se_lateral / static_cast<double>(n))},
                         {"target_median_ms", 5.0},
                         {"baseline_pairs_found", raw_points},
+                        {"grid_nn_pass_ms", grid_base},
+                        {"grid_over_kdtree", base > 0 ? grid_base / base : 0.0},
+                        {"grid_same_pairs", same_pairs},
                         {"trees", trees_},
                         {"returns_per_azimuth", returns_},
                         {"azimuths", azimuths_},
@@ -137,6 +156,8 @@ class BenchLocalizationCommand : public Command {
                   " median wall time %.3f ms\n", med, percentile(ms, 0.9), percentile(ms, 1.0), median(wall_ms));
       std::printf("  baseline: one nearest-neighbour pass %.3f ms; localization = %.1f passes\n", base,
                   base > 0 ? med / base : 0.0);
+      std::printf("  the same pass through the pairing grid: %.3f ms (%.2f x the kd-tree's), same pairs: %s\n",
+                  grid_base, base > 0 ? grid_base / base : 0.0, same_pairs ? "yes" : "NO");
       std::printf("  median %.0f ICP iterations, %.0f scan points (thinned), %.0f submap points\n", median(iterations),
                   median(scan_points), median(submap_points));
       std::printf("  localized %d/%zu, lateral error RMSE vs truth %.4f m\n", localized, n,
