@@ -366,11 +366,9 @@ TEST(Navigator, BackgroundLocalizationGivesTheSameCommands) {
   EXPECT_EQ(a.status.scans, b.status.scans);
 }
 
-TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
-  NavigatorConfig cfg = robotConfig();
-  cfg.odometry_latency = Time::fromMillis(120);
-  cfg.localization_latency = Time::fromMillis(120);
-  Navigator nav(cfg);
+// Starts a repeat standing at the start and gives it 250 ms of gyro samples and one radar scan;
+// returns the scan's delivery time (its last azimuth).
+Time startWithOneScan(Navigator& nav) {
   nav.startRepeat(teach().map_path);
   const eval::ScanSpec spec;
   Rng rng = makeRng(5, "test/navigation_radar");
@@ -378,7 +376,19 @@ TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
   const RadarScan scan = eval::renderPolarScan(
       scene(), [](Time) { return kStart * kTRobotRadar; }, Time{}, spec, rng);
   nav.onRadar(scan);
-  const Time delivered = scan.azimuth_stamps.back();
+  return scan.azimuth_stamps.back();
+}
+
+NavigatorConfig withLatencies(int odometry_ms, int localization_ms) {
+  NavigatorConfig cfg = robotConfig();
+  cfg.odometry_latency = Time::fromMillis(odometry_ms);
+  cfg.localization_latency = Time::fromMillis(localization_ms);
+  return cfg;
+}
+
+TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
+  Navigator nav(withLatencies(120, 120));
+  const Time delivered = startWithOneScan(nav);
   // Before the result is ready: no localization, no command, no solve.
   const VelocityCommand before = nav.command(delivered + Time::fromMillis(119));
   EXPECT_FALSE(nav.status().last_localization);
@@ -401,18 +411,8 @@ TEST(Navigator, LocalizationIsUsableOnlyAfterTheModelledLatency) {
 // odometry state is the scan's (the gyro extrapolation restarts from it) but nothing is localized
 // yet, so nothing drives; at the localization's the first command moves the robot.
 TEST(Navigator, OdometryResultIsUsedBeforeTheLocalizationResult) {
-  NavigatorConfig cfg = robotConfig();
-  cfg.odometry_latency = Time::fromMillis(60);
-  cfg.localization_latency = Time::fromMillis(180);
-  Navigator nav(cfg);
-  nav.startRepeat(teach().map_path);
-  const eval::ScanSpec spec;
-  Rng rng = makeRng(5, "test/navigation_radar");
-  for (int k = 0; k <= 25; ++k) nav.onGyro({Time::fromMillis(10 * k), Vec3::Zero()});
-  const RadarScan scan = eval::renderPolarScan(
-      scene(), [](Time) { return kStart * kTRobotRadar; }, Time{}, spec, rng);
-  nav.onRadar(scan);
-  const Time delivered = scan.azimuth_stamps.back();
+  Navigator nav(withLatencies(60, 180));
+  const Time delivered = startWithOneScan(nav);
   nav.update(delivered + Time::fromMillis(59));
   EXPECT_FALSE(nav.status().last_odometry);
   nav.update(delivered + Time::fromMillis(60));
