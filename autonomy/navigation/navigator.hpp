@@ -65,12 +65,16 @@ struct NavigatorConfig {
   /// odometry is used at once (nothing is driven from it).
   Time odometry_latency = Time::fromMillis(100);
   /// Modelled time from a repeat scan's delivery to its localization result (the localization
-  /// ICP against the teach submap, which starts from the scan's odometry): 200 ms. The published
-  /// stack localizes in its own thread behind the odometry, and its controller chains the latest
-  /// localization with the odometry since, as command() does here. At least odometry_latency.
-  /// A scan's results are used when the next scan arrives at the latest (the odometry takes one
-  /// scan at a time), so a latency above the scan period acts as one scan period.
-  Time localization_latency = Time::fromMillis(200);
+  /// ICP against the teach submap, which starts from the scan's odometry): at least
+  /// odometry_latency; 100 ms, both results together. A longer one models the published stack,
+  /// which localizes in its own thread behind the odometry while its controller chains the
+  /// latest localization with the odometry since (as command() does): at 200 ms the commands wait
+  /// only for the odometry at 100 ms (main job 20.2-20.6x -> 21.0-21.4x real time, alternating
+  /// runs), but one Mars Dome Loop repeat in ten lost its localization in the sparse east (6
+  /// interventions; none at 100 ms). A scan's results are used when the next scan arrives at the
+  /// latest (the odometry takes one scan at a time), so a latency above the scan period acts as
+  /// one scan period.
+  Time localization_latency = Time::fromMillis(100);
   /// Runs each repeat scan's odometry ICP and localization on a background thread while the
   /// caller goes on (the results are used only when their time comes, so they are the same
   /// either way; false runs them inside onRadar()).
