@@ -17,9 +17,9 @@
 // Ipopt's clocks. Ipopt 3.11 (Debian bookworm's coinor-libipopt1v5) reads Ipopt::CpuTime() and
 // Ipopt::SysTime() at the start and the end of every timed task of every iteration
 // (IpTimedTask.hpp), and both are getrusage(RUSAGE_SELF) (IpUtils.cpp): a system call that sums
-// the CPU time of all the process's threads, about 2 us each on the development VM and 20-25 % of
-// a warm solve here (`rtr mpc track --path figure8`: mean solve 1.49 -> 1.15 ms with the clocks
-// below, the same commands). Nothing here reads Ipopt's timing statistics (PathTrackingMpc times
+// the CPU time of all the process's threads, about 2 us each on the development VM and a third to
+// a half of a warm solve here (`rtr mpc track --path figure8`: mean solve 1.49 -> 0.73-1.0 ms with
+// the clocks below, the same commands). Nothing here reads Ipopt's timing statistics (PathTrackingMpc times
 // its solves itself, for reporting only) and max_cpu_time stays at its default of 1e6 s, so the
 // two are defined again: CpuTime() is the monotonic clock (vDSO, no system call; an upper bound
 // of the CPU time, so max_cpu_time keeps its meaning), SysTime() is 0. Defined in the executable,
