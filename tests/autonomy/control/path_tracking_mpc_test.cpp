@@ -171,9 +171,9 @@ TEST(PathTrackingMpc, ResultsAreDeterministic) {
   }
 }
 
-// Ipopt's getrusage() clocks are replaced by path_tracking_mpc.cpp's (a quarter of a warm solve):
-// if the library's own were still called (a -Bsymbolic build, a clock inlined in a new Ipopt),
-// results would not change, only the speed, so the replacement is checked by its read count.
+// Ipopt's getrusage() clocks are replaced by path_tracking_mpc.cpp's (a third to a half of a warm
+// solve): if the library's own were still called (a -Bsymbolic build, a clock inlined in a new
+// Ipopt), results would not change, only the speed, so the replacement is checked by its reads.
 TEST(PathTrackingMpc, IpoptReadsTheProjectsClockNotGetrusage) {
   const std::uint64_t before = ipoptClockReads();
   const TrackingReport r = run("straight", SE2());
