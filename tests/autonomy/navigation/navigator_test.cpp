@@ -429,11 +429,12 @@ TEST(Navigator, OdometryResultIsUsedBeforeTheLocalizationResult) {
   EXPECT_GT(after.v_mps, 0.0);
 }
 
-// Equal latencies: each scan's odometry and localization are used together, whether the jobs run
-// on the background thread or inside onRadar() (the split into two jobs changes nothing then).
-TEST(Navigator, EqualLatenciesGiveTheSameCommandsInlineAndInTheBackground) {
-  NavigatorConfig cfg = robotConfig();
-  cfg.localization_latency = cfg.odometry_latency;
+// With the localization later than the odometry, the background thread's localization job runs
+// while the odometry is applied and the commands go on: the commands are still those of the work
+// done inside onRadar(), bit for bit. (Equal latencies, the default, are
+// BackgroundLocalizationGivesTheSameCommands.)
+TEST(Navigator, LaterLocalizationGivesTheSameCommandsInlineAndInTheBackground) {
+  const NavigatorConfig cfg = withLatencies(100, 200);
   const Repeat a = repeat(kStart, 8.0, 4, true, cfg), b = repeat(kStart, 8.0, 4, false, cfg);
   ASSERT_EQ(a.commands.size(), b.commands.size());
   for (std::size_t i = 0; i < a.commands.size(); ++i) {
