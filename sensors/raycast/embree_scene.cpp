@@ -200,26 +200,76 @@ void fillHit(const RTCRayHit& rh, const std::vector<worlds::MaterialId>& geometr
 }  // namespace
 
 RayHit EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  fillRay(ray, rh);
+  rtcIntersect1(impl_->scene, &ctx, &rh);
   RayHit out;
-  intersectMany(&ray, 1, &out);
+  fillHit(rh, impl_->geometry_material, out);
   return out;
 }
 
+namespace {
+
+constexpr int kPacket = 16;
+
+// Lane `j` of `packet` from `ray` (fillRay()'s fields, in Embree's structure-of-arrays layout).
+void setLane(const Ray& ray, int j, RTCRayHit16& packet) {
+  RTCRayHit one;
+  fillRay(ray, one);
+  RTCRay16& r = packet.ray;
+  r.org_x[j] = one.ray.org_x;
+  r.org_y[j] = one.ray.org_y;
+  r.org_z[j] = one.ray.org_z;
+  r.dir_x[j] = one.ray.dir_x;
+  r.dir_y[j] = one.ray.dir_y;
+  r.dir_z[j] = one.ray.dir_z;
+  r.tnear[j] = one.ray.tnear;
+  r.tfar[j] = one.ray.tfar;
+  r.time[j] = one.ray.time;
+  r.mask[j] = one.ray.mask;
+  r.id[j] = one.ray.id;
+  r.flags[j] = one.ray.flags;
+  packet.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+  packet.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Lane `j`'s result as the single-ray RTCRayHit that fillHit() reads.
+RTCRayHit lane(const RTCRayHit16& packet, int j) {
+  RTCRayHit one;
+  one.ray.dir_x = packet.ray.dir_x[j];
+  one.ray.dir_y = packet.ray.dir_y[j];
+  one.ray.dir_z = packet.ray.dir_z[j];
+  one.ray.tfar = packet.ray.tfar[j];
+  one.hit.geomID = packet.hit.geomID[j];
+  one.hit.primID = packet.hit.primID[j];
+  one.hit.Ng_x = packet.hit.Ng_x[j];
+  one.hit.Ng_y = packet.hit.Ng_y[j];
+  one.hit.Ng_z = packet.hit.Ng_z[j];
+  return one;
+}
+
+}  // namespace
+
 void EmbreeScene::intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const {
-  // In groups: first the Embree calls, then the conversions of the group's hits. The
-  // normalisation (a square root and a division) then overlaps across hits instead of waiting
-  // behind each traversal; the arithmetic, and so every RayHit, is the same as one by one.
-  constexpr std::size_t kGroup = 32;
-  RTCRayHit rh[kGroup];
+  // In 16-ray packets (rtcIntersect16): the radar model passes the rays of one beam fan in a
+  // row, from one origin and a few degrees apart, so a packet walks the BVH nodes they share
+  // once. On the Parking Loop this took the model's CPU per scan from 1.44x to 1.27-1.30x that
+  // of single rtcIntersect1 calls over the same rays (`rtr bench radar`), with hits identical to
+  // them (the test EmbreeScene.PacketsGiveTheSingleRayHits).
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  for (std::size_t k0 = 0; k0 < n; k0 += kGroup) {
-    const std::size_t g = std::min(kGroup, n - k0);
-    for (std::size_t i = 0; i < g; ++i) {
-      fillRay(rays[k0 + i], rh[i]);
-      rtcIntersect1(impl_->scene, &ctx, &rh[i]);
+  for (std::size_t k0 = 0; k0 < n; k0 += kPacket) {
+    const int g = static_cast<int>(std::min<std::size_t>(kPacket, n - k0));
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[kPacket];
+    for (int j = 0; j < kPacket; ++j) {
+      valid[j] = j < g ? -1 : 0;  // Embree's lane mask: -1 active, 0 inactive
+      if (j < g) setLane(rays[k0 + j], j, packet);
     }
-    for (std::size_t i = 0; i < g; ++i) fillHit(rh[i], impl_->geometry_material, hits[k0 + i]);
+    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
+    for (int j = 0; j < g; ++j) fillHit(lane(packet, j), impl_->geometry_material, hits[k0 + j]);
   }
 }
 

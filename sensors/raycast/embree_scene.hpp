@@ -1,10 +1,11 @@
 #pragma once
-// EmbreeScene: the RayCaster of a WorldDescription, on Embree 3 (single-ray rtcIntersect1; 8-wide
-// packets were not faster on this machine, REFERENCE.md §3). The terrain heightfield is two
-// triangles per cell (material of the cell's lower-left vertex), the meshes are merged; both are
-// split into one geometry per material, so a hit's material comes from its geometry id.
-// RayHit::primitive is the triangle's index within its geometry. Normals are geometric (flat per
-// triangle), turned to face the ray.
+// EmbreeScene: the RayCaster of a WorldDescription, on Embree 3. intersect() is one
+// rtcIntersect1; intersectMany() casts 16-ray packets, faster for the radar's coherent beam fans
+// (8-wide packets of scattered rays were not, REFERENCE.md §3), with the same hits.
+// The terrain heightfield is two triangles per cell (material of the cell's lower-left vertex),
+// the meshes are merged; both are split into one geometry per material, so a hit's material
+// comes from its geometry id. RayHit::primitive is the triangle's index within its geometry.
+// Normals are geometric (flat per triangle), turned to face the ray.
 // Embree types stay inside embree_scene.cpp: users of this header need no Embree include path.
 #include <memory>
 

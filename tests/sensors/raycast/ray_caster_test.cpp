@@ -2,6 +2,9 @@
 // continuation through semi-transparent materials; the GPS sky test.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "autonomy/common/config_error.hpp"
 
 #include "autonomy/common/random.hpp"
@@ -129,6 +132,50 @@ TEST(EmbreeScene, AgreesWithAnalyticSceneOnRandomRays) {
     ++compared;
   }
   EXPECT_GT(compared, 800);
+}
+
+TEST(EmbreeScene, PacketsGiveTheSingleRayHits) {
+  // intersectMany() casts 16-ray packets, intersect() single rays: the same hit, bit for bit,
+  // for fans like the radar's (one origin, nearby directions, some ending short, some missing)
+  // and for scattered rays, with a count that leaves a partial last packet.
+  const auto world = testWorld();
+  EmbreeScene scene(world);
+  Rng rng = makeRng(11, "test/raycast_packets");
+  std::vector<Ray> rays;
+  for (int fan = 0; fan < 41; ++fan) {
+    const Eigen::Vector3d origin(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.5, 4));
+    const double azimuth = rng.uniform(-M_PI, M_PI);
+    for (int i = 0; i < 23; ++i) {
+      const double elevation = rng.uniform(-0.7, 0.4);
+      Ray r;
+      r.origin = origin;
+      r.direction = Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                    std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      r.t_min = rng.uniform(0.0, 1.0);
+      r.t_max = i % 5 == 0 ? 1e39 : rng.uniform(2.0, 19.0);
+      rays.push_back(r);
+    }
+    Ray scattered;
+    scattered.origin = origin;
+    scattered.direction = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    rays.push_back(scattered);
+  }
+  ASSERT_NE(rays.size() % 16, 0u);
+  std::vector<RayHit> many(rays.size());
+  scene.intersectMany(rays.data(), rays.size(), many.data());
+  int hits = 0;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const RayHit one = scene.intersect(rays[k]);
+    ASSERT_EQ(many[k].hit, one.hit) << k;
+    if (!one.hit) continue;
+    ++hits;
+    EXPECT_EQ(many[k].distance_m, one.distance_m) << k;
+    EXPECT_EQ(many[k].normal, one.normal) << k;
+    EXPECT_EQ(many[k].material, one.material) << k;
+    EXPECT_EQ(many[k].primitive, one.primitive) << k;
+  }
+  EXPECT_GT(hits, 200);
+  EXPECT_LT(hits, static_cast<int>(rays.size()) - 50);  // misses and short rays are in the mix
 }
 
 TEST(CastThrough, ContinuesThroughVegetationAndStopsAtOpaque) {
