@@ -108,6 +108,40 @@ std::optional<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::nearest(
   return Neighbour{best, best_d2};
 }
 
+template <int Dim>
+std::vector<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::radius(const Point& q,
+                                                                          double radius) const {
+  std::vector<Neighbour> out;
+  if (points_.empty() || !(radius > 0.0)) return out;
+  const double r2 = radius * radius;
+  // The cells that the square [q - r, q + r] overlaps, clipped to the grid; the margin covers
+  // points filed a hair across a cell border.
+  const double reach = radius + kBorderMargin;
+  const auto cell = [&](double v, double origin, int n) {  // clamped before the cast: no overflow
+    return static_cast<int>(std::clamp(std::floor((v - origin) * inv_cell_), 0.0, n - 1.0));
+  };
+  const int ix0 = cell(q.x() - reach, origin_.x(), nx_), ix1 = cell(q.x() + reach, origin_.x(), nx_);
+  const int iy0 = cell(q.y() - reach, origin_.y(), ny_), iy1 = cell(q.y() + reach, origin_.y(), ny_);
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const std::size_t row = static_cast<std::size_t>(iy) * nx_;
+    for (std::uint32_t i = start_[row + ix0]; i < start_[row + ix1 + 1]; ++i) {
+      // nanoflann's L2_Simple_Adaptor::evalMetric: sum of squared differences, in dimension
+      // order, so that distances (and the order below) are bit for bit the tree's.
+      double d2 = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        const double diff = q[d] - points_[i][d];
+        d2 += diff * diff;
+      }
+      if (d2 < r2) out.push_back({index_[i], d2});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) {
+    return a.squared_distance < b.squared_distance ||
+           (a.squared_distance == b.squared_distance && a.index < b.index);
+  });
+  return out;
+}
+
 template class NearestGrid<2>;
 template class NearestGrid<3>;
 

@@ -11,6 +11,9 @@
 // rings of cells around it, and stops as soon as no unvisited cell can hold a closer point, or
 // none within the distance.
 //
+// The line and surface models of both ICPs also ask for all points within 1 m of each map point:
+// radius() serves those from the same cells, so neither ICP needs a kd-tree at all.
+//
 // Result: the closest point within max_distance (squared distance <= max_distance^2), the same
 // as KdTree<Dim>::nearest. Of points at exactly the same squared distance the lowest index is
 // returned (the tree returns the first one its traversal meets: they differ only on exact ties).
@@ -37,6 +40,10 @@ class NearestGrid {
   std::size_t size() const { return points_.size(); }
   /// The closest point within `max_distance` (m), if any.
   std::optional<Neighbour> nearest(const Point& query, double max_distance) const;
+  /// All points closer than `radius` (m; strictly, as KdTree<Dim>::radius), closest first, the
+  /// lower index first among equally distant ones. Distances are summed over the coordinates in
+  /// order, as nanoflann does, so the set and its order are the tree's but for exact ties.
+  std::vector<Neighbour> radius(const Point& query, double radius) const;
 
  private:
   // Visits the points of cell (ix, iy) (inside the grid), keeping the closest in (best_d2, best).

@@ -28,21 +28,21 @@ void IcpConfig::validate() const {
 }
 
 IcpTarget::IcpTarget(std::vector<Vec2> points, const IcpConfig& c)
-    : grid_(points, kGridCellM), tree_(std::move(points)) {
+    : grid_(points, kGridCellM), points_(std::move(points)) {
   const double inv_var = 1.0 / (c.point_sigma_m * c.point_sigma_m);
   const Mat2 isotropic = Mat2::Identity() * inv_var;
-  information_.assign(tree_.size(), isotropic);
+  information_.assign(points_.size(), isotropic);
   if (c.surface_radius_m <= 0.0) return;
   const double inv_var_t = 1.0 / (c.surface_tangent_sigma_m * c.surface_tangent_sigma_m);
-  for (std::size_t i = 0; i < tree_.size(); ++i) {
-    const auto nb = tree_.radius(tree_.point(static_cast<int>(i)), c.surface_radius_m);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const auto nb = grid_.radius(points_[i], c.surface_radius_m);
     if (static_cast<int>(nb.size()) < c.surface_min_points) continue;
     Vec2 mean = Vec2::Zero();
-    for (const auto& n : nb) mean += tree_.point(n.index);
+    for (const auto& n : nb) mean += point(n.index);
     mean /= static_cast<double>(nb.size());
     Mat2 cov = Mat2::Zero();
     for (const auto& n : nb) {
-      const Vec2 d = tree_.point(n.index) - mean;
+      const Vec2 d = point(n.index) - mean;
       cov += d * d.transpose();
     }
     const Eigen::SelfAdjointEigenSolver<Mat2> eig(cov);  // ascending eigenvalues
@@ -94,7 +94,7 @@ Normal linearise(const IcpTarget& submap, std::span<const Vec2> scan, const SE2&
     const Vec2 p = C * q + t;
     const auto nn = submap.nearest(p, max_pair_m);
     if (!nn) continue;
-    const Vec2 e = submap.tree().point(nn->index) - p;
+    const Vec2 e = submap.point(nn->index) - p;
     const Mat2& W = submap.information(nn->index);
     const double s = e.dot(W * e);
     const double w = loss.weight(s);

@@ -13,7 +13,8 @@
 // elsewhere R_j = sigma^2 I (point to point).
 // T = T_submap_robot is perturbed on the right, T exp(xi), so Q and the returned covariance are in
 // the robot frame, the frame odometry increments are expressed in. Nearest neighbours come from
-// rtr::KdTree with a pairing distance that shrinks geometrically to its final value.
+// rtr::NearestGrid2 (the kd-tree's pairs) with a pairing distance that shrinks geometrically to
+// its final value.
 #include <span>
 
 #include "autonomy/common/kdtree.hpp"
@@ -53,13 +54,13 @@ struct IcpConfig {
   void validate() const;
 };
 
-/// A submap prepared for registration: its points, their kd-tree and the residual information
+/// A submap prepared for registration: its points, their pairing grid and the residual information
 /// R_j^-1 at each point (the surface model above). Built once per submap.
 class IcpTarget {
  public:
   IcpTarget(std::vector<Vec2> points, const IcpConfig& config);
-  const KdTree<2>& tree() const { return tree_; }
-  std::size_t size() const { return tree_.size(); }
+  std::size_t size() const { return points_.size(); }
+  const Vec2& point(int i) const { return points_[static_cast<std::size_t>(i)]; }
   /// The closest submap point within `max_distance` (m): KdTree<2>::nearest's result by a grid
   /// (NearestGrid2), faster for the ICP's pairing queries.
   std::optional<KdTree<2>::Neighbour> nearest(const Vec2& p, double max_distance) const {
@@ -75,8 +76,8 @@ class IcpTarget {
   static constexpr double kGridCellM = 1.0;
 
  private:
-  NearestGrid2 grid_;  // before tree_: built from the points before the tree takes them
-  KdTree<2> tree_;
+  NearestGrid2 grid_;  // before points_: built from the points before points_ takes them
+  std::vector<Vec2> points_;
   std::vector<Mat2> information_;
   int linear_points_ = 0;
 };

@@ -79,29 +79,29 @@ Vec3 pointError(const Vec3& p_map, const Vec3& p_robot, const SE3& T,
 IcpMap::IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
                std::vector<PointMoments> moments, double persistence_points)
     : grid_(points, kGridCellM),
-      tree_(std::move(points)),
+      points_(std::move(points)),
       radius_m_(line_radius_m),
       eigen_ratio_(line_eigen_ratio),
       moments_(std::move(moments)),
       persistence_points_(persistence_points),
-      known_(tree_.size(), 0),
-      projection_(tree_.size(), Mat3::Identity()) {}
+      known_(points_.size(), 0),
+      projection_(points_.size(), Mat3::Identity()) {}
 
 Vec3 IcpMap::lineDirection(int index) const {
   if (radius_m_ <= 0.0) return Vec3::Zero();
-  const auto neighbours = tree_.radius(tree_.point(index), radius_m_);
+  const auto neighbours = grid_.radius(point(index), radius_m_);
   PointMoments m;
-  const bool with_moments = moments_.size() == tree_.size();
+  const bool with_moments = moments_.size() == points_.size();
   for (const auto& n : neighbours) {
     if (with_moments) {
       m.add(moments_[n.index]);
     } else {
-      m.add(tree_.point(n.index));
+      m.add(point(n.index));
     }
   }
   if (m.count < 3.0) return Vec3::Zero();
   // Centred about the query point (numerically benign for world coordinates far from 0).
-  const Vec3 o = tree_.point(index);
+  const Vec3 o = point(index);
   const Vec3 mean = m.sum / m.count - o;
   const Mat3 cov = (m.outer - m.sum * o.transpose() - o * m.sum.transpose()) / m.count +
                    o * o.transpose() - mean * mean.transpose();
@@ -112,7 +112,7 @@ Vec3 IcpMap::lineDirection(int index) const {
 }
 
 double IcpMap::weight(int index) const {
-  if (persistence_points_ <= 0.0 || moments_.size() != tree_.size()) return 1.0;
+  if (persistence_points_ <= 0.0 || moments_.size() != points_.size()) return 1.0;
   return std::min(1.0, moments_[static_cast<std::size_t>(index)].count / persistence_points_);
 }
 
@@ -165,7 +165,6 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
   const CauchyLoss loss(cfg.cauchy_k);
   const double inv_s2 = 1.0 / (cfg.point_sigma_m * cfg.point_sigma_m);
   const ScanTrajectory trajectory(x, previous);
-  const KdTree<3>& tree = map.tree();
   auto H = lin.H.topLeftCorner<12, 12>();
   auto g = lin.g.head<12>();
   GpPose<12> pose;
@@ -184,7 +183,7 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
     const auto nn = map.nearest(p_world, pairing_m);
     if (!nn) continue;
     const Mat3& P = map.projection(nn->index);
-    const Vec3 e = P * pointError(tree.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
+    const Vec3 e = P * pointError(map.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
     const double u = e.squaredNorm() * inv_s2;
     // IRLS weight of the Cauchy loss, eq. (10), times the map point's persistence weight.
     const double persistence = map.weight(nn->index);

@@ -133,7 +133,7 @@ struct IcpResult {
   double gyro_bias_variance = 0.0;
 };
 
-/// The map of one registration: the points in a kd-tree and, per point, the projection P_m of
+/// The map of one registration: the points in a pairing grid and, per point, the projection P_m of
 /// eq. (9), computed the first time a residual pairs with that point (not thread-safe). The line
 /// test uses the points within line_radius_m, or, when `moments` are given (one per point, e.g.
 /// VoxelMap::moments()), every point those map points stand for: at grazing incidence a wall's
@@ -142,7 +142,8 @@ class IcpMap {
  public:
   IcpMap(std::vector<Vec3> points, double line_radius_m, double line_eigen_ratio,
          std::vector<PointMoments> moments = {}, double persistence_points = 0.0);
-  const KdTree<3>& tree() const { return tree_; }
+  std::size_t size() const { return points_.size(); }
+  const Vec3& point(int index) const { return points_[static_cast<std::size_t>(index)]; }
   /// The closest map point within `max_distance` (m): KdTree<3>::nearest's result by a grid
   /// (NearestGrid3), faster for the ICP's pairing queries.
   std::optional<KdTree<3>::Neighbour> nearest(const Vec3& p, double max_distance) const {
@@ -159,8 +160,8 @@ class IcpMap {
   double weight(int index) const;
 
  private:
-  NearestGrid3 grid_;  // before tree_: built from the points before the tree takes them
-  KdTree<3> tree_;
+  NearestGrid3 grid_;  // before points_: built from the points before points_ takes them
+  std::vector<Vec3> points_;
   double radius_m_, eigen_ratio_;
   std::vector<PointMoments> moments_;
   double persistence_points_;

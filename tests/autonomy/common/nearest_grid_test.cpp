@@ -1,6 +1,7 @@
 // NearestGrid2 against brute force and against KdTree<2>::nearest: clustered submap-like points,
 // queries inside, at the edge of and beyond the grid, pairing distances around the cell size,
-// exact ties, and degenerate sets (one point, a line of points, empty).
+// exact ties, and degenerate sets (one point, a line of points, empty); radius() against
+// KdTree<Dim>::radius.
 #include <gtest/gtest.h>
 
 #include <climits>
@@ -157,6 +158,70 @@ TEST(NearestGrid2, HugeExtentsGetCoarserCellsNotAHugeGrid) {
   const auto n = grid.nearest(Vec2(0.8, 0.1), 0.5);
   ASSERT_TRUE(n);
   EXPECT_EQ(n->index, 2);
+}
+
+// radius(): the kd-tree's neighbours, in its order and with its distances, for the line and
+// surface models (map points querying their own neighbourhood, as both ICPs do) and for queries
+// off the points, at the grid's border and beyond it.
+template <int Dim>
+void expectRadiusLikeTheTree(const std::vector<Eigen::Matrix<double, Dim, 1>>& pts, Rng& rng,
+                             double cell, int* nonempty) {
+  using Point = Eigen::Matrix<double, Dim, 1>;
+  const KdTree<Dim> tree(pts);
+  const NearestGrid<Dim> grid(pts, cell);
+  for (int n = 0; n < 3000; ++n) {
+    Point q = pts[rng.below(pts.size())];
+    if (n % 3 == 1) {
+      for (int d = 0; d < Dim; ++d) q[d] += rng.normal(0.0, 0.7);
+    } else if (n % 3 == 2) {
+      for (int d = 0; d < 2; ++d) q[d] = rng.uniform(-70, 70);
+    }
+    const double r = n % 5 == 0 ? rng.uniform(2.0, 5.0) : rng.uniform(0.2, 1.5);
+    const auto got = grid.radius(q, r);
+    const auto expected = tree.radius(q, r);
+    ASSERT_EQ(got.size(), expected.size()) << "cell " << cell << " query " << n;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].index, expected[i].index) << "query " << n << " neighbour " << i;
+      EXPECT_EQ(got[i].squared_distance, expected[i].squared_distance);
+      EXPECT_LT(got[i].squared_distance, r * r);
+    }
+    *nonempty += got.empty() ? 0 : 1;
+  }
+}
+
+TEST(NearestGrid2, RadiusGivesTheKdTreesNeighboursInItsOrder) {
+  Rng rng = makeRng(5, "test/nearest_grid_radius2");
+  const std::vector<Vec2> pts = clusteredPoints(rng, 60, 30);
+  int nonempty = 0;
+  for (const double cell : {0.3, 1.0, 2.5}) expectRadiusLikeTheTree<2>(pts, rng, cell, &nonempty);
+  EXPECT_GT(nonempty, 5000);
+  EXPECT_LT(nonempty, 9000);  // empty neighbourhoods were asked for too
+}
+
+TEST(NearestGrid3, RadiusGivesTheKdTreesNeighboursInItsOrder) {
+  Rng rng = makeRng(6, "test/nearest_grid_radius3");
+  std::vector<Eigen::Vector3d> pts;
+  for (const Vec2& p : clusteredPoints(rng, 50, 25))
+    pts.emplace_back(p.x(), p.y(), rng.uniform(-2.0, 2.0));
+  int nonempty = 0;
+  expectRadiusLikeTheTree<3>(pts, rng, 1.0, &nonempty);
+  EXPECT_GT(nonempty, 1500);
+}
+
+TEST(NearestGrid2, RadiusIsStrictAndBreaksTiesByIndex) {
+  // (3, 0) is exactly 3 m from the query: outside radius 3, as nanoflann's `dist < radius`.
+  const std::vector<Vec2> pts{{3.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}, {0.0, -1.0}, {-1.0, 0.0}};
+  const NearestGrid2 grid(pts, 0.7);
+  const auto n = grid.radius(Vec2(0.0, 0.0), 3.0);
+  ASSERT_EQ(n.size(), 4u);
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    EXPECT_EQ(n[i].index, static_cast<int>(i) + 1);  // all at 1 m: by index
+    EXPECT_EQ(n[i].squared_distance, 1.0);
+  }
+  EXPECT_EQ(grid.radius(Vec2(0.0, 0.0), 3.0001).size(), 5u);
+  EXPECT_TRUE(grid.radius(Vec2(0.0, 0.0), 0.0).empty());
+  EXPECT_TRUE(NearestGrid2({}, 1.0).radius(Vec2(0.0, 0.0), 10.0).empty());
+  EXPECT_TRUE(grid.radius(Vec2(1e300, -1e300), 1.0).empty());  // far off: no overflow
 }
 
 TEST(NearestGrid2, RejectsANonPositiveCell) {

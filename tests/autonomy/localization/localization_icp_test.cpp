@@ -66,7 +66,7 @@ TEST(LocalizationIcp, RecoversExactOffsetsWhenTheScanIsTheSubmapItself) {
   // sampling or noise difference between scan and submap), so the answer is exact.
   const Fixture& f = fixture();
   std::vector<Vec2> submap_points;
-  for (std::size_t i = 0; i < f.tree->size(); ++i) submap_points.push_back(f.tree->tree().point(static_cast<int>(i)));
+  for (std::size_t i = 0; i < f.tree->size(); ++i) submap_points.push_back(f.tree->point(static_cast<int>(i)));
   Rng rng = makeRng(9, "test/icp/exact");
   IcpConfig config;
   config.final_max_pair_m = 0.3;
@@ -126,7 +126,7 @@ TEST(LocalizationIcp, TargetModelsLinesAndKeepsBlobsIsotropic) {
   const Vec2 normal(-dir.y(), dir.x());
   const double s2 = c.point_sigma_m * c.point_sigma_m, t2 = c.surface_tangent_sigma_m * c.surface_tangent_sigma_m;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const Vec2 p = t.tree().point(static_cast<int>(i));
+    const Vec2 p = t.point(static_cast<int>(i));
     const Mat2& W = t.information(static_cast<int>(i));
     if (p.x() < 20.0) {
       EXPECT_NEAR(normal.dot(W * normal), 1.0 / s2, 1e-6) << i;
