@@ -16,3 +16,9 @@ phases:
 recording:
   radar: true
   truth_rate_hz: 100
+# The repeats run on other days than the teach: tall grass leans in the wind of the day, by a
+# mean drawn per repeat and a per-tuft spread (sim/environment.hpp). Only worlds with tall grass
+# (the Grassy and Woody Loops) change; rigid objects never move.
+environment:
+  grass_lean_deg: [0, 15]
+  grass_lean_jitter_deg: 5

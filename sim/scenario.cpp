@@ -158,6 +158,16 @@ void readSimulation(const YamlReader& r, SimulatorConfig& c, bool& radar_workers
   r.validate(c);
 }
 
+void readEnvironment(const YamlReader& r, EnvironmentConfig& c) {
+  std::vector<double> lean;
+  if (r.read("grass_lean_deg", lean)) {
+    if (lean.size() != 2) r.fail("grass_lean_deg", "expected [min, max] in degrees");
+    c.grass_lean_deg = {lean[0], lean[1]};
+  }
+  r.read("grass_lean_jitter_deg", c.grass_lean_jitter_deg);
+  r.validate(c);
+}
+
 void readRecording(const YamlReader& r, RecordingConfig& c) {
   r.read("radar", c.radar);
   r.read("points", c.points);
@@ -277,6 +287,7 @@ Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::
   sc.simulation.gyro_period_s = gyroPeriod(sc.modules);
   sc.simulation.gps_period_s = gpsPeriod(sc.modules);
   if (auto rec = root.optionalChild("recording")) readRecording(*rec, sc.recording);
+  if (auto env = root.optionalChild("environment")) readEnvironment(*env, sc.environment);
   // The stack gets the robot's calibration: the mounts the simulated sensors use.
   sc.navigator.odometry.T_robot_radar = sc.modules.radar.T_robot_radar;
   sc.navigator.odometry.C_robot_gyro = sc.T_robot_gyro.rotation();

@@ -23,6 +23,7 @@
 //       label: radar dropout           # shown in the table
 //   autonomy: {...}                    # the stack's config overrides (sim/autonomy_config.hpp)
 //   recording: {radar: true, truth_rate_hz: 100, time_origin_us: 1700000000000000}
+//   environment: {grass_lean_deg: [0, 15], grass_lean_jitter_deg: 5}  # per repeat (sim/environment.hpp)
 //
 // POSE is {xyz: [x, y, z] (m), rpy_deg: [roll, pitch, yaw] (deg)}. Unknown keys, wrong types and bad
 // values throw rtr::ConfigError located at file:line:column.
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "autonomy/navigation/navigator.hpp"
+#include "sim/environment.hpp"
 #include "sim/faults.hpp"
 #include "sim/kinematic_plant.hpp"
 #include "sim/module_configs.hpp"
@@ -87,6 +89,8 @@ struct Scenario {
   SimulatorConfig simulation;
   bool radar_workers_set = false;  ///< The file chose simulation.radar_workers itself.
   RecordingConfig recording;
+  /// Conditions that differ between the teach and each repeat (wind on the grass).
+  EnvironmentConfig environment;
   /// The stack's configuration (autonomy: overrides), with the robot's calibrated extrinsics.
   navigation::NavigatorConfig navigator;
   std::vector<Phase> phases;

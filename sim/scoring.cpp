@@ -114,6 +114,7 @@ nlohmann::json scoreJson(const RepeatScore& r) {
   j["outcome"] = r.outcome;
   j["corridor_breaches"] = r.corridor_breaches;
   j["counters"] = r.counters;
+  if (!r.environment.empty()) j["environment"] = r.environment;
   return j;
 }
 

@@ -92,6 +92,8 @@ struct RepeatScore {
   int corridor_breaches = 0;
   /// Event counts (injected faults, halts, localization failures, rejected commands...).
   std::map<std::string, int> counters;
+  /// The repeat's drawn conditions (sim/environment.hpp; empty for the summary).
+  std::map<std::string, double> environment;
 
   ErrorStats gt() const { return errorStats(gt_errors); }
   ErrorStats gps() const { return errorStats(gps_errors); }

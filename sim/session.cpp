@@ -640,13 +640,18 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
       const double phase_cpu_start = processCpuSeconds();
       const double thread_cpu_start = threadCpuSeconds();
       const std::uint64_t seed = phaseSeed(sc.seed, k);
-      // A world fault (moved objects, obstacles, ice) changes the world after the teach.
+      // A world fault (moved objects, obstacles, ice) and the day's wind on the grass change the
+      // world after the teach.
       std::shared_ptr<SimWorld> repeat_world = world;
       int world_edits = 0;
-      if (phase.faults.changesWorld()) {
+      RepeatEnvironment environment;
+      if (phase.faults.changesWorld() || sc.environment.changes(world->world)) {
         worlds::WorldDescription changed = world->world;
         world_edits = applyWorldFaults(phase.faults, changed);
-        repeat_world = buildSimWorld(std::move(changed));
+        environment = applyEnvironment(sc.environment, seed, changed);
+        if (world_edits > 0 || environment.grass_sheets_leaned > 0) {
+          repeat_world = buildSimWorld(std::move(changed));
+        }
       }
       TeachRig rig = buildRig(sc, repeat_world, seed, T_world_start * phase.start_offset.toSE3());
       FaultyGps gps(phase.faults, *rig.gps);
@@ -697,6 +702,7 @@ SessionResult runSession(const Scenario& sc, const SessionOptions& options) {
                         {"fault_gps_blocked", gps.blocked()},
                         {"fault_nan_commands", commands.injected()},
                         {"world_edits", world_edits}};
+      score.environment = environment.json();
       if (r.status == RunStatus::kTimeLimit) score.outcome = "time_limit";
       score.index = k;
       score.label = phase.label;

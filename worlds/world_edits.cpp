@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "autonomy/common/config_error.hpp"
+#include "worlds/materials.hpp"
 #include "worlds/mesh_primitives.hpp"
 #include "worlds/world_hash.hpp"
 
@@ -149,6 +150,57 @@ int moveObjectsNear(WorldDescription& world, const Eigen::Vector2d& center, doub
   }
   if (moved > 0) world.content_hash = computeContentHash(world);
   return moved;
+}
+
+void GrassLean::validate() const {
+  checkConfig(std::isfinite(heading_rad), "heading", "must be finite");
+  checkConfig(std::isfinite(lean_rad) && lean_rad >= 0.0 && lean_rad <= M_PI / 3.0, "lean",
+              "must be in [0, 60] deg, got " + num(lean_rad * 180.0 / M_PI) + " deg");
+  checkConfig(std::isfinite(jitter_rad) && jitter_rad >= 0.0 && jitter_rad <= M_PI / 6.0,
+              "jitter", "must be in [0, 30] deg, got " + num(jitter_rad * 180.0 / M_PI) + " deg");
+}
+
+int leanGrass(WorldDescription& world, const GrassLean& lean, Rng& rng) {
+  lean.validate();
+  int leaned = 0;
+  for (Mesh& mesh : world.meshes) {
+    if (mesh.material >= world.materials.size() ||
+        world.materials[mesh.material].name != material_names::kTallGrass) {
+      continue;
+    }
+    const std::vector<int> piece = pieceOfVertex(mesh);
+    // The foot of each piece (indexed by its root vertex): the middle of its lowest edge.
+    std::vector<Eigen::Vector3f> foot(mesh.vertices.size(), Eigen::Vector3f::Zero());
+    std::vector<float> low(mesh.vertices.size(), INFINITY);
+    std::vector<int> count(mesh.vertices.size(), 0);
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      low[piece[v]] = std::min(low[piece[v]], mesh.vertices[v].z());
+    }
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      const int r = piece[v];
+      if (mesh.vertices[v].z() > low[r] + 0.1f) continue;  // the sheet's lower edge
+      foot[r] += mesh.vertices[v];
+      ++count[r];
+    }
+    std::vector<Eigen::Matrix3f> turn(mesh.vertices.size());
+    for (std::size_t r = 0; r < piece.size(); ++r) {
+      if (piece[r] != static_cast<int>(r)) continue;  // one draw per piece, at its root
+      foot[r] /= static_cast<float>(count[r]);
+      const double heading = lean.heading_rad + rng.uniform(-lean.jitter_rad, lean.jitter_rad);
+      const double angle =
+          std::clamp(lean.lean_rad + rng.uniform(-lean.jitter_rad, lean.jitter_rad), 0.0, M_PI / 3.0);
+      // Tops towards `heading`: a turn about the horizontal axis z x (cos h, sin h, 0).
+      const Eigen::Vector3d axis(-std::sin(heading), std::cos(heading), 0.0);
+      turn[r] = Eigen::AngleAxisd(angle, axis).toRotationMatrix().cast<float>();
+      ++leaned;
+    }
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      const int r = piece[v];
+      mesh.vertices[v] = foot[r] + turn[r] * (mesh.vertices[v] - foot[r]);
+    }
+  }
+  if (leaned > 0) world.content_hash = computeContentHash(world);
+  return leaned;
 }
 
 }  // namespace rtr::worlds

@@ -16,6 +16,7 @@
 #include <limits>
 #include <string>
 
+#include "autonomy/common/random.hpp"
 #include "autonomy/common/se3.hpp"
 #include "worlds/world_description.hpp"
 
@@ -58,5 +59,23 @@ void transformMesh(WorldDescription& world, std::size_t index, const SE3& T_move
 /// (so it stays on the ground). Returns the number of pieces moved (0: the world is unchanged).
 int moveObjectsNear(WorldDescription& world, const Eigen::Vector2d& center, double radius_m,
                     const Eigen::Vector2d& shift_m, double yaw_rad = 0.0);
+
+/// Wind on tall grass, different from one drive to the next: each tuft sheet turns about the
+/// horizontal axis through its foot, perpendicular to `heading_rad`, by `lean_rad`, both varied
+/// per sheet by up to `jitter_rad` (uniform). The radar, 1.2 m up, sees the upper part of grass
+/// nearly as tall as the robot, so the returns a submap kept move by up to h sin(lean) between
+/// the teach and a repeat: a localization bias that varies along the route, as on the field's
+/// Grassy Loop, where the estimate believes the robot on the path when it is not.
+struct GrassLean {
+  double heading_rad = 0.0;  ///< Direction the tops lean towards (world frame, from +x, CCW).
+  double lean_rad = 0.0;     ///< Mean lean from the vertical (rad, [0, pi/3]).
+  double jitter_rad = 0.0;   ///< Per-sheet uniform spread of lean and heading (rad, >= 0).
+  void validate() const;
+};
+
+/// Leans the connected pieces of every mesh whose material is the generator's tall grass
+/// (material_names::kTallGrass); `rng` draws the per-sheet jitter in mesh and piece order. Returns the
+/// number of pieces leaned.
+int leanGrass(WorldDescription& world, const GrassLean& lean, Rng& rng);
 
 }  // namespace rtr::worlds

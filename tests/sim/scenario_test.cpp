@@ -164,5 +164,30 @@ TEST_F(ScenarioFiles, OtherBadInput) {
             (dir_ / "type.yaml").string() + ":2:1: seed: expected a non-negative integer, got \"abc\"");
 }
 
+TEST_F(ScenarioFiles, ReadsTheEnvironmentAndReportsBadLeans) {
+  const fs::path f = write("wind.yaml",
+                           "world: world.yaml\n"
+                           "phases: [{kind: teach}]\n"
+                           "environment: {grass_lean_deg: [2, 12], grass_lean_jitter_deg: 3}\n");
+  const Scenario s = loadScenario(f);
+  EXPECT_DOUBLE_EQ(s.environment.grass_lean_deg.min, 2.0);
+  EXPECT_DOUBLE_EQ(s.environment.grass_lean_deg.max, 12.0);
+  EXPECT_DOUBLE_EQ(s.environment.grass_lean_jitter_deg, 3.0);
+  EXPECT_TRUE(s.environment.changesWorld());
+  EXPECT_FALSE(loadScenario(write("calm.yaml", "world: world.yaml\nphases: [{kind: teach}]\n"))
+                   .environment.changesWorld());
+  EXPECT_EQ(errorOf(write("steep.yaml", "world: world.yaml\nphases: [{kind: teach}]\n"
+                                        "environment: {grass_lean_deg: [10, 70]}\n")),
+            (dir_ / "steep.yaml").string() +
+                ":3:15: environment.grass_lean_deg: must be [min, max] with 0 <= min <= max <= 60 deg");
+  EXPECT_EQ(errorOf(write("one.yaml", "world: world.yaml\nphases: [{kind: teach}]\n"
+                                      "environment: {grass_lean_deg: [10]}\n")),
+            (dir_ / "one.yaml").string() +
+                ":3:15: environment.grass_lean_deg: expected [min, max] in degrees");
+  EXPECT_EQ(errorOf(write("gust.yaml", "world: world.yaml\nphases: [{kind: teach}]\n"
+                                       "environment: {gust_mps: 3}\n")),
+            (dir_ / "gust.yaml").string() + ":3:15: environment.gust_mps: unknown key (known here: grass_lean_deg, grass_lean_jitter_deg)");
+}
+
 }  // namespace
 }  // namespace rtr::sim

@@ -1,6 +1,6 @@
 // World edits for fault injection: friction patches (shapes, precedence, validation, hash), box
 // obstacles (closed, outward-facing, standing on sloped ground), moving meshes and single objects,
-// and the error messages for bad input.
+// grass leaning in the wind, and the error messages for bad input.
 #include "worlds/world_edits.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +10,8 @@
 #include <numbers>
 
 #include "autonomy/common/config_error.hpp"
+#include "autonomy/common/random.hpp"
+#include "worlds/materials.hpp"
 #include "worlds/mesh_primitives.hpp"
 #include "worlds/world_hash.hpp"
 
@@ -242,6 +244,95 @@ TEST(MeshEdits, MoveObjectsNearMovesOneObjectAcrossMeshesAndKeepsItOnTheGround) 
   WorldDescription untouched = original;
   EXPECT_EQ(moveObjectsNear(untouched, Eigen::Vector2d(-10.0, 0.0), 1.0, Eigen::Vector2d(1.0, 0.0)), 0);
   EXPECT_EQ(untouched.content_hash, original.content_hash);
+}
+
+/// slopedWorld() plus tall grass: `n` sheets 1 m tall, 0.3 m wide, facing y, along x at y = 0.
+WorldDescription grassWorld(int n) {
+  WorldDescription w = slopedWorld();
+  w.materials.push_back({.name = material_names::kTallGrass, .collides = false});
+  Mesh grass;
+  grass.name = "grass/tall_grass";
+  grass.material = static_cast<MaterialId>(w.materials.size() - 1);
+  for (int i = 0; i < n; ++i) {
+    const double x = -5.0 + i, z = w.terrain.height(x, 0.0) - 0.05;
+    addQuad(grass, Eigen::Vector3d(x - 0.15, 0.0, z), Eigen::Vector3d(x + 0.15, 0.0, z),
+            Eigen::Vector3d(x + 0.15, 0.0, z + 1.0), Eigen::Vector3d(x - 0.15, 0.0, z + 1.0));
+  }
+  w.meshes.push_back(grass);
+  w.content_hash = computeContentHash(w);
+  return w;
+}
+
+TEST(GrassLean, TopsMoveTowardsTheWindByHSinLeanAndFeetStay) {
+  WorldDescription w = grassWorld(6);
+  const WorldDescription original = w;
+  GrassLean lean;
+  lean.heading_rad = std::numbers::pi / 2;  // towards +y, across the sheets
+  lean.lean_rad = 20.0 * std::numbers::pi / 180.0;
+  Rng rng = makeRng(1, "test/grass_lean");
+  EXPECT_EQ(leanGrass(w, lean, rng), 6);
+  const Mesh& g = w.meshes.back();
+  const Mesh& g0 = original.meshes.back();
+  ASSERT_EQ(g.vertices.size(), g0.vertices.size());
+  for (std::size_t v = 0; v < g.vertices.size(); ++v) {
+    const Eigen::Vector3f d = g.vertices[v] - g0.vertices[v];
+    if (v % 4 < 2) {  // feet (addQuad's first two corners)
+      EXPECT_LT(d.norm(), 1e-5f) << v;
+    } else {  // tops: 1 m up, so sin(20 deg) towards +y and 1 - cos(20 deg) down
+      EXPECT_NEAR(d.x(), 0.0, 1e-5);
+      EXPECT_NEAR(d.y(), std::sin(lean.lean_rad), 1e-5);
+      EXPECT_NEAR(d.z(), -(1.0 - std::cos(lean.lean_rad)), 1e-5);
+    }
+  }
+  // Rigid objects stay; the hash follows the change.
+  for (std::size_t m = 0; m + 1 < w.meshes.size(); ++m) {
+    EXPECT_EQ(w.meshes[m].vertices, original.meshes[m].vertices);
+  }
+  EXPECT_NE(w.content_hash, original.content_hash);
+}
+
+TEST(GrassLean, JitterSpreadsTheSheetsAndIsSeeded) {
+  GrassLean lean;
+  lean.heading_rad = 0.0;
+  lean.lean_rad = 10.0 * std::numbers::pi / 180.0;
+  lean.jitter_rad = 5.0 * std::numbers::pi / 180.0;
+  WorldDescription a = grassWorld(40), b = grassWorld(40), c = grassWorld(40);
+  Rng ra = makeRng(2, "test/grass_lean"), rb = makeRng(2, "test/grass_lean"),
+      rc = makeRng(3, "test/grass_lean");
+  leanGrass(a, lean, ra);
+  leanGrass(b, lean, rb);
+  leanGrass(c, lean, rc);
+  EXPECT_EQ(a.meshes.back().vertices, b.meshes.back().vertices);  // same stream, same grass
+  EXPECT_NE(a.meshes.back().vertices, c.meshes.back().vertices);
+  // Each top moved by 1 m x sin(lean) with lean in 10 +/- 5 deg, towards +x +/- 5 deg; not all alike.
+  const WorldDescription original = grassWorld(40);
+  double lo = 1.0, hi = 0.0;
+  for (std::size_t v = 2; v < a.meshes.back().vertices.size(); v += 4) {
+    const Eigen::Vector3f d = a.meshes.back().vertices[v] - original.meshes.back().vertices[v];
+    const double horizontal = d.head<2>().norm();
+    EXPECT_GE(horizontal, std::sin(5.0 * std::numbers::pi / 180.0) - 1e-5);
+    EXPECT_LE(horizontal, std::sin(15.0 * std::numbers::pi / 180.0) + 1e-5);
+    EXPECT_LE(std::abs(std::atan2(d.y(), d.x())), 5.0 * std::numbers::pi / 180.0 + 1e-4);
+    lo = std::min(lo, horizontal);
+    hi = std::max(hi, horizontal);
+  }
+  EXPECT_GT(hi - lo, 0.05);
+}
+
+TEST(GrassLean, NoGrassNoChangeAndBadLeansNameTheirField) {
+  WorldDescription w = slopedWorld();
+  const std::uint64_t hash = w.content_hash;
+  Rng rng = makeRng(1, "test/grass_lean");
+  GrassLean lean;
+  lean.lean_rad = 0.2;
+  EXPECT_EQ(leanGrass(w, lean, rng), 0);
+  EXPECT_EQ(w.content_hash, hash);
+  lean.lean_rad = 1.2;  // 69 deg
+  EXPECT_NE(configMessage([&] { leanGrass(w, lean, rng); }).find("lean"), std::string::npos);
+  EXPECT_NE(configMessage([&] { leanGrass(w, lean, rng); }).find("60"), std::string::npos);
+  lean.lean_rad = 0.1;
+  lean.jitter_rad = -0.1;
+  EXPECT_NE(configMessage([&] { leanGrass(w, lean, rng); }).find("jitter"), std::string::npos);
 }
 
 }  // namespace
