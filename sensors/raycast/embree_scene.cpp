@@ -255,9 +255,9 @@ RTCRayHit lane(const RTCRayHit16& packet, int j) {
 void EmbreeScene::intersectMany(const Ray* rays, std::size_t n, RayHit* hits) const {
   // In 16-ray packets (rtcIntersect16): the radar model passes the rays of one beam fan in a
   // row, from one origin and a few degrees apart, so a packet walks the BVH nodes they share
-  // once. On the Parking Loop this took the model's CPU per scan from 1.44x to 1.27-1.30x that
-  // of single rtcIntersect1 calls over the same rays (`rtr bench radar`), with hits identical to
-  // them (the test EmbreeScene.PacketsGiveTheSingleRayHits).
+  // once. On the Parking Loop this took the model's CPU per scan from 1.51x to 1.34-1.37x that
+  // of single rtcIntersect1 calls over the same rays (`rtr bench radar`, alternating builds),
+  // with hits identical to them (the test EmbreeScene.PacketsGiveTheSingleRayHits).
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   for (std::size_t k0 = 0; k0 < n; k0 += kPacket) {
