@@ -237,7 +237,7 @@ void setLane(const Ray& ray, int j, RTCRayHit16& packet) {
 
 // Lane `j`'s result as the single-ray RTCRayHit that fillHit() reads.
 RTCRayHit lane(const RTCRayHit16& packet, int j) {
-  RTCRayHit one;
+  RTCRayHit one{};  // the fields fillHit() does not read stay zero
   one.ray.dir_x = packet.ray.dir_x[j];
   one.ray.dir_y = packet.ray.dir_y[j];
   one.ray.dir_z = packet.ray.dir_z[j];
