@@ -178,7 +178,9 @@ int leanGrass(WorldDescription& world, const GrassLean& lean, Rng& rng) {
     }
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
       const int r = piece[v];
-      if (mesh.vertices[v].z() > low[r] + 0.1f) continue;  // the sheet's lower edge
+      // The lower edge: vertices within 0.1 m of the lowest, so both feet of a 0.5 m wide sheet
+      // on ground sloping up to 20% across it (steeper: the lowest foot alone is the pivot).
+      if (mesh.vertices[v].z() > low[r] + 0.1f) continue;
       foot[r] += mesh.vertices[v];
       ++count[r];
     }
