@@ -134,6 +134,28 @@ TEST(EmbreeScene, AgreesWithAnalyticSceneOnRandomRays) {
   EXPECT_GT(compared, 800);
 }
 
+TEST(EmbreeScene, TerrainCellsSplitAlongTheLowerLeftToUpperRightDiagonal) {
+  // One cell with only its upper-right corner raised by 1 m: split along (0, 0)-(1, 1) the
+  // ground under (0.6, 0.2) is the plane z = y (0.2 m); along the other diagonal it would be flat.
+  worlds::WorldDescription w;
+  w.materials = {{.name = "grass"}};
+  w.terrain.cell_m = 1.0;
+  w.terrain.nx = w.terrain.ny = 2;
+  w.terrain.heights = {0.0f, 0.0f, 0.0f, 1.0f};  // (0, 0), (1, 0), (0, 1), (1, 1)
+  const EmbreeScene scene(w);
+  EXPECT_EQ(scene.triangleCount(), 2u);
+  Ray down;
+  down.direction = {0, 0, -1};
+  for (const auto& [x, y] : {std::pair{0.6, 0.2}, std::pair{0.2, 0.6}, std::pair{0.9, 0.5}}) {
+    down.origin = {x, y, 2.0};
+    const RayHit h = scene.intersect(down);
+    ASSERT_TRUE(h.hit) << x << ", " << y;
+    const double z = std::min(x, y);  // z = y below the diagonal, z = x above it
+    EXPECT_NEAR(h.distance_m, 2.0 - z, 1e-5) << x << ", " << y;
+    EXPECT_GT(h.normal.z(), 0.0);  // up, towards the ray
+  }
+}
+
 TEST(EmbreeScene, PacketsGiveTheSingleRayHits) {
   // intersectMany() casts 16-ray packets, intersect() single rays: the same hit, bit for bit,
   // for fans like the radar's (one origin, nearby directions, some ending short, some missing)
