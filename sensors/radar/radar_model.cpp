@@ -237,6 +237,7 @@ RadarModel::RadarModel(const RadarConfig& config, const RayCaster& caster,
   fan_end_.assign(static_cast<std::size_t>(cast) * m, 0);
   column_offsets_.assign(fan_end_.size(), 0.0f);
   strong_.resize(cast);
+  cast_done_ = std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(cast));
   ray_counts_.assign(cast, 0);
   surface_counts_.assign(cast, 0);
   pool_ = std::make_unique<WorkerPool>(config_.threads, config_.thread_nice);
@@ -317,6 +318,8 @@ void RadarModel::buildTables() {
       sidelobe_weight_[dk] = static_cast<float>(dbToLinear(db));
     }
   }
+  // A row reads azimuths k +/- sidelobe_span_ and prefetches azimuth k + kBeamSpan + 1.
+  row_span_ = std::max(sidelobe_span_, kBeamSpan + 1);
   const double floor_far = dbToLinear(c.noise_floor_db);
   const double psf_peak = c.range_psf ? 1.0 / c.psf_width_bins : 1.0;
   // A source whose first sidelobe would stay below the far noise floor is not worth splatting
@@ -760,6 +763,25 @@ void RadarModel::renderAzimuth(int k, std::int64_t scan_index, RenderScratch& sc
   }
 }
 
+bool RadarModel::renderReadyRows(int worker, std::int64_t scan_index, RadarScan& out) {
+  const int n_cast = config_.num_azimuths + 2 * kBeamSpan;
+  // Advance the prefix of finished slots past every slot now done.
+  int prefix = cast_prefix_.load(std::memory_order_acquire);
+  while (prefix < n_cast && cast_done_[prefix].load(std::memory_order_acquire) != 0) {
+    if (cast_prefix_.compare_exchange_weak(prefix, prefix + 1, std::memory_order_acq_rel)) {
+      ++prefix;
+    }
+  }
+  // The next row, if its last slot (azimuth k + row_span_, slot k + row_span_ + kBeamSpan) is
+  // below the prefix and its window does not wrap past the scan's last azimuth.
+  int k = next_row_.load(std::memory_order_acquire);
+  const int last_row = config_.num_azimuths - row_span_;  // rows [row_span_, last_row) here
+  if (k >= last_row || k + row_span_ + kBeamSpan >= prefix) return false;
+  if (!next_row_.compare_exchange_strong(k, k + 1, std::memory_order_acq_rel)) return true;
+  renderAzimuth(k, scan_index, render_scratch_[static_cast<std::size_t>(worker)], out);
+  return true;
+}
+
 RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t scan_index) {
   const RadarConfig& c = config_;
   const int n_az = c.num_azimuths;
@@ -803,14 +825,30 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   // The sensor pose of each slot is read in the cast pass, slot by slot in time order, so a
   // trajectory that is still being simulated (sim::TruthWindow) can feed the first azimuths while
   // the physics produces the later ones (and the poses are computed in parallel).
+  // Rows are rendered as soon as the slots they read are cast (renderReadyRows()), so that when
+  // the last azimuth's pose arrives only the rows around the scan's ends are left: the receiver
+  // work overlaps the physics instead of following it. Every row reads only finished slots, so
+  // the output is the same as rendering all rows after the cast.
+  for (int slot = 0; slot < n_cast; ++slot) cast_done_[slot].store(0, std::memory_order_relaxed);
+  cast_prefix_.store(0, std::memory_order_relaxed);
+  next_row_.store(row_span_, std::memory_order_relaxed);
   const auto t0 = std::chrono::steady_clock::now();
   const double cast_cpu = pool_->run(n_cast, kChunk, [&](int worker, int slot) {
     const AzimuthPose pose = azimuthPose(truth, start + Time::fromNanos(azimuth_period_.ns *
                                                                         (slot - kBeamSpan)));
     castAzimuth(slot, pose, scan_index, cast_scratch_[static_cast<std::size_t>(worker)]);
+    cast_done_[slot].store(1, std::memory_order_release);
+    while (renderReadyRows(worker, scan_index, out)) {
+    }
   });
   const auto t1 = std::chrono::steady_clock::now();
-  const double render_cpu = pool_->run(n_az, kChunk, [this, scan_index, &out](int worker, int k) {
+  // The rows left: the first row_span_ (their windows wrap to the scan's end) and those from
+  // next_row_ on.
+  const int rendered_to = next_row_.load(std::memory_order_acquire);
+  const int left_at_start = std::min(row_span_, n_az);
+  const int left = left_at_start + std::max(0, n_az - rendered_to);
+  const double render_cpu = pool_->run(left, kChunk, [&](int worker, int i) {
+    const int k = i < left_at_start ? i : rendered_to + (i - left_at_start);
     renderAzimuth(k, scan_index, render_scratch_[static_cast<std::size_t>(worker)], out);
   });
   const auto t2 = std::chrono::steady_clock::now();
@@ -820,6 +858,7 @@ RadarScan RadarModel::scan(const Trajectory& truth, Time start, std::int64_t sca
   stats_.render_wall_s = std::chrono::duration<double>(t2 - t1).count();
   stats_.cast_cpu_s = cast_cpu;
   stats_.render_cpu_s = render_cpu;
+  stats_.rows_rendered_in_cast = std::max(0, rendered_to - row_span_);
   for (int slot = 0; slot < n_cast; ++slot) {
     stats_.rays += ray_counts_[slot];
     stats_.surfaces += surface_counts_[slot];

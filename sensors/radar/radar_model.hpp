@@ -27,6 +27,7 @@
 // Randomness: counter-based, keyed by (seed, scan_index, azimuth): the same seed gives the same
 // bytes whatever the thread count. scan() runs on `threads` threads (the caller included), kept
 // in a pool for the model's lifetime.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -161,10 +162,13 @@ struct RadarConfig {
 struct RadarScanStats {
   std::uint64_t rays = 0;      ///< intersect() calls, continuation included.
   std::uint64_t surfaces = 0;  ///< Surfaces that deposited power.
-  double cast_wall_s = 0.0;    ///< Wall time of the ray-casting phase (diagnostic only).
-  double render_wall_s = 0.0;  ///< Wall time of the range/receiver phase (diagnostic only).
-  double cast_cpu_s = 0.0;     ///< CPU time of the ray-casting phase, all workers (diagnostic).
-  double render_cpu_s = 0.0;   ///< CPU time of the range/receiver phase, all workers (diagnostic).
+  /// Wall and CPU time (all workers) of the ray-casting phase, which also renders the rows whose
+  /// azimuths are cast, and of the phase after it, which renders the rest (diagnostics only).
+  double cast_wall_s = 0.0;
+  double render_wall_s = 0.0;
+  double cast_cpu_s = 0.0;
+  double render_cpu_s = 0.0;
+  int rows_rendered_in_cast = 0;  ///< Rows rendered during the cast (the rest: after it).
 };
 
 class RadarModel {
@@ -309,6 +313,15 @@ class RadarModel {
   };
   std::vector<Ring> rings_;
   RadarScanStats stats_;
+  // Progressive render (scan()): row k reads the slots of azimuths k - row_span_ .. k + row_span_
+  // (main lobe, sidelobe sources, the next slot's prefetch). Rows whose window does not wrap
+  // around the scan are rendered during the cast, by whichever worker finds their slots done;
+  // the rest after it. cast_done_[s]: slot s is cast; every slot below cast_prefix_ is;
+  // next_row_: the next such row to hand out, in order.
+  bool renderReadyRows(int worker, std::int64_t scan_index, RadarScan& out);
+  int row_span_ = 0;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> cast_done_;
+  std::atomic<int> cast_prefix_{0}, next_row_{0};
   static constexpr int kChunk = 4;         // azimuths per hand-out to a worker
   std::unique_ptr<WorkerPool> pool_;       // config_.threads threads, the caller of scan() included
   std::vector<CastScratch> cast_scratch_;  // [worker]

@@ -182,7 +182,8 @@ class BenchRadarCommand : public Command {
           "overhead_ratio   %.3f  (bare rtcIntersect1 over the same rays: %.2f ms per scan)\n",
           ratio, 1e3 * raw_s / scans_);
       std::printf(
-          "phases           cast %.2f ms, render %.2f ms per scan (wall); cpu %.2f ms, %.2f ms\n",
+          "phases           cast (rendering the rows it completes) %.2f ms, the rows left %.2f "
+          "ms per scan (wall); cpu %.2f ms, %.2f ms\n",
           1e3 * cast_s / scans_, 1e3 * render_s / scans_, 1e3 * cast_cpu_s / scans_,
           1e3 * render_cpu_s / scans_);
       std::printf(

@@ -1,6 +1,9 @@
 // Physics of the radar model on analytic scenes, each asserting numbers (issue 4 "Show").
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "autonomy/common/config_error.hpp"
 
 #include <cmath>
@@ -403,6 +406,49 @@ TEST(RadarModel, DeterministicWithOneAndTwoThreads) {
     EXPECT_EQ(sa.power, sb.power);
     EXPECT_EQ(sa.azimuth_stamps, sb.azimuth_stamps);
     EXPECT_NE(sa.power, so.power);
+  }
+}
+
+// A trajectory that answers late at times, as the simulator's live truth window does while the
+// physics catches up: the two cast threads then finish slots out of order and render rows at
+// other moments. The scan must not change.
+class LateTrajectory : public Trajectory {
+ public:
+  explicit LateTrajectory(const Trajectory& inner) : inner_(inner) {}
+  SE3 poseAt(Time t) const override {
+    if ((t.ns / 625000) % 7 == 3) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    return inner_.poseAt(t);
+  }
+  Vec6 twistAt(Time t) const override { return inner_.twistAt(t); }
+
+ private:
+  const Trajectory& inner_;
+};
+
+TEST(RadarModel, RowsRenderedDuringTheCastAreTheSameWhateverTheTiming) {
+  AnalyticScene scene;
+  scene.addGround(0.0, kGrass);
+  scene.addBox({8, -3, 0}, {9, 3, 2}, kWall);
+  scene.addSphere({-12, 5, 1}, 0.5, kCorner);  // strong: its sidelobes reach 20 azimuths around
+  scene.addSphere({12, -1, 1}, 0.5, kCorner);
+  const auto world = materials();
+  Vec6 twist = Vec6::Zero();
+  twist(0) = 1.0;
+  twist(5) = 0.3;
+  const ConstantTwistTrajectory traj(SE3(), twist);
+  const LateTrajectory late(traj);
+  RadarConfig c1, c2;
+  c1.threads = 1;
+  c2.threads = 2;
+  RadarModel a(c1, scene, world, 42), b(c2, scene, world, 42);
+  for (int i = 0; i < 3; ++i) {
+    const Time t = Time::fromMillis(250 * i);
+    const RadarScan sa = a.scan(traj, t, i), sb = b.scan(late, t, i);
+    EXPECT_EQ(sa.power, sb.power) << "scan " << i;
+    // Rows were rendered while the cast ran: all but the 20 at each end, whose sidelobe
+    // sources wrap around the scan (18 deg of sidelobes at 0.9 deg per azimuth).
+    EXPECT_EQ(a.lastStats().rows_rendered_in_cast, 400 - 2 * 20);
+    EXPECT_EQ(b.lastStats().rows_rendered_in_cast, 400 - 2 * 20);
   }
 }
 
