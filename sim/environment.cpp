@@ -1,11 +1,11 @@
 #include "sim/environment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "autonomy/common/config_error.hpp"
 #include "autonomy/common/random.hpp"
-#include "worlds/materials.hpp"
 
 namespace rtr::sim {
 namespace {
@@ -24,13 +24,8 @@ void EnvironmentConfig::validate() const {
 
 bool EnvironmentConfig::changes(const worlds::WorldDescription& world) const {
   if (!changesWorld()) return false;
-  for (const worlds::Mesh& m : world.meshes) {
-    if (m.material < world.materials.size() &&
-        world.materials[m.material].name == worlds::material_names::kTallGrass) {
-      return true;
-    }
-  }
-  return false;
+  return std::any_of(world.meshes.begin(), world.meshes.end(),
+                     [&](const worlds::Mesh& m) { return worlds::isTallGrass(world, m); });
 }
 
 std::map<std::string, double> RepeatEnvironment::json() const {

@@ -160,14 +160,16 @@ void GrassLean::validate() const {
               "jitter", "must be in [0, 30] deg, got " + num(jitter_rad * 180.0 / M_PI) + " deg");
 }
 
+bool isTallGrass(const WorldDescription& world, const Mesh& mesh) {
+  return mesh.material < world.materials.size() &&
+         world.materials[mesh.material].name == material_names::kTallGrass;
+}
+
 int leanGrass(WorldDescription& world, const GrassLean& lean, Rng& rng) {
   lean.validate();
   int leaned = 0;
   for (Mesh& mesh : world.meshes) {
-    if (mesh.material >= world.materials.size() ||
-        world.materials[mesh.material].name != material_names::kTallGrass) {
-      continue;
-    }
+    if (!isTallGrass(world, mesh)) continue;
     const std::vector<int> piece = pieceOfVertex(mesh);
     // The foot of each piece (indexed by its root vertex): the middle of its lowest edge.
     std::vector<Eigen::Vector3f> foot(mesh.vertices.size(), Eigen::Vector3f::Zero());

@@ -73,6 +73,10 @@ struct GrassLean {
   void validate() const;
 };
 
+/// Whether `mesh` is of the generator's tall grass (material_names::kTallGrass), the material
+/// leanGrass() bends.
+bool isTallGrass(const WorldDescription& world, const Mesh& mesh);
+
 /// Leans the connected pieces of every mesh whose material is the generator's tall grass
 /// (material_names::kTallGrass); `rng` draws the per-sheet jitter in mesh and piece order. Returns the
 /// number of pieces leaned.

@@ -290,8 +290,9 @@ void Navigator::applyReadyScans(Time t, bool all) {
     const std::optional<localization::LocalizationResult> result = ready.get();
     if (result) applyLocalization(*result, T_odom_robot);
   }
-  // The next scan's map is now known: its kd-tree is built in the background meanwhile (the
-  // worker runs it before the next scan's jobs, which read it; only applyScan() changes the map).
+  // The next scan's map is now known: its ICP map (pairing grid, voxel moments) is built in the
+  // background meanwhile (the worker runs it before the next scan's jobs, which read it; only
+  // applyScan() changes the map).
   if (applied && localization_worker_) {
     next_icp_map_ = localization_worker_->submit(
         [odometry = odometry_.get()] { return odometry->buildIcpMap(); });

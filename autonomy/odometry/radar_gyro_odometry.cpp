@@ -195,7 +195,6 @@ std::shared_ptr<const IcpMap> RadarGyroOdometry::buildIcpMap() const {
   // A voxel of the first scans cannot have been observed more often than the map has scans.
   const double persistence =
       std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
-  // In place: the kd-tree refers to its own points, so an IcpMap is never moved.
   return std::make_shared<const IcpMap>(map_.points(), config_.icp.line_radius_m,
                                         config_.icp.line_eigen_ratio, map_.moments(), persistence);
 }

@@ -141,8 +141,8 @@ class RadarGyroOdometry {
   /// applyScan() changes. One scan at a time: apply a scan before the next one is prepared.
   ScanJob prepareScan(const PointCloud& points_radar, Time scan_stamp) const;
   ScanSolution solveScan(ScanJob job) const;
-  /// The ICP map of the next scan (the kd-tree and voxel moments of the sliding map as the last
-  /// applyScan() left it), for ScanJob::map. Reads what solveScan() reads, so it may run on
+  /// The ICP map of the next scan (the pairing grid and voxel moments of the sliding map as the
+  /// last applyScan() left it), for ScanJob::map. Reads what solveScan() reads, so it may run on
   /// another thread until the next applyScan(): the Navigator builds it on its background thread
   /// while the commands go on, which takes it off the path from a scan's arrival to its result.
   std::shared_ptr<const IcpMap> buildIcpMap() const;
