@@ -2,7 +2,8 @@
 # Weather in a scenario (scenarios/ci/short_fog.yaml; label cli, as it runs the rtr binary): `rtr
 # run` completes the teach and both repeats in their weather; metrics.json records each repeat's
 # weather as set (the fog, the ground state and the ground materials it changed), the clear teach
-# records none, and table.md notes the weather of every drive.
+# records none, and table.md notes the weather of every drive; the run directory has the weather
+# picture (weather_scans.png) and report.html shows it.
 set -u
 rtr=$1 scenario=$2
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
@@ -10,6 +11,9 @@ out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 cat "$out/run/table.md"
 grep -q "^Weather: teach clear; repeat 1 (fog 30 m) fog 30 m" "$out/run/table.md" ||
   { echo "FAIL: table.md does not note the weather"; exit 1; }
+[[ -s $out/run/weather_scans.png ]] || { echo "FAIL: no weather_scans.png"; exit 1; }
+grep -q 'src="figures/weather_scans_short_fog.png"' "$out/run/report.html" ||
+  { echo "FAIL: report.html does not show the weather scans"; exit 1; }
 python3 - "$out/run/metrics.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))

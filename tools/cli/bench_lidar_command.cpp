@@ -27,6 +27,7 @@
 #include "sim/world_file.hpp"
 #include "tools/cli/command.hpp"
 #include "tools/cli/ray_bench.hpp"
+#include "tools/cli/weather_option.hpp"
 
 namespace rtr::cli {
 namespace {
@@ -45,37 +46,7 @@ class BenchLidarCommand : public Command {
     app.add_option("--rate", rate_hz_, "rotations per second: 10 or 20");
     app.add_option("--weather", weather_,
                    "also time scans in weather: fog:<visibility m>, snow:<mm/h>, rain:<mm/h> or "
-                   "dust:<g/m^3>");
-  }
-
-  // The --weather option as a worlds::Weather over `world` (the dust cloud over the start).
-  worlds::Weather parseWeather(const worlds::WorldDescription& world, const SE3& start) const {
-    worlds::Weather w;
-    const auto colon = weather_.find(':');
-    const std::string kind = weather_.substr(0, colon);
-    double value = 0.0;
-    try {
-      value = std::stod(weather_.substr(colon == std::string::npos ? weather_.size() : colon + 1));
-    } catch (const std::exception&) {
-      throw ConfigError("--weather", "expected KIND:VALUE (fog:30, snow:2.5, rain:10, dust:0.3)");
-    }
-    if (kind == "fog") {
-      w.fog.visibility_m = value;
-    } else if (kind == "snow" || kind == "rain") {
-      w.precipitation.kind =
-          kind == "snow" ? worlds::PrecipitationKind::kSnow : worlds::PrecipitationKind::kRain;
-      w.precipitation.rate_mmph = value;
-    } else if (kind == "dust") {
-      worlds::DustCloud cloud;
-      cloud.center = start.translation().head<2>();
-      cloud.mass_concentration_gpm3 = value;
-      cloud.ground_z_m = world.terrain.height(cloud.center.x(), cloud.center.y());
-      w.dust.push_back(cloud);
-    } else {
-      throw ConfigError("--weather", "unknown kind '" + kind + "' (fog, snow, rain or dust)");
-    }
-    w.validate("--weather");
-    return w;
+                   "dust:<g/m^3> (comma-separated items combine, e.g. snow:2.5,ground:snow)");
   }
 
   int run() override {
@@ -107,7 +78,9 @@ class BenchLidarCommand : public Command {
     std::unique_ptr<sensors::LidarModel> weathered;
     if (!weather_.empty()) {
       weathered = std::make_unique<sensors::LidarModel>(config, scene, world, 1);
-      weathered->setWeather(parseWeather(world, start), 1, Time{});
+      weathered->setWeather(
+          parseWeatherOption(weather_, world, start.translation().head<2>(), "--weather"), 1,
+          Time{});
       weathered->scan(truth, Time{}, -1);
     }
     std::uint64_t w_points = 0, w_soft = 0, w_particle = 0;

@@ -9,15 +9,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
-#include "autonomy/common/config_error.hpp"
 #include "sensors/constant_twist_trajectory.hpp"
 #include "sensors/lidar/boreas_lidar_bin.hpp"
 #include "sensors/lidar/lidar_model.hpp"
 #include "sensors/raycast/embree_scene.hpp"
 #include "sim/world_file.hpp"
 #include "tools/cli/command.hpp"
+#include "tools/cli/pose_option.hpp"
 
 namespace rtr::cli {
 namespace {
@@ -47,22 +46,12 @@ class LidarSimulateCommand : public Command {
   }
 
   int run() override {
-    double x = 0, y = 0, yaw = 0;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(pose_);
-    if (!(in >> x >> c1 >> y >> c2 >> yaw) || c1 != ',' || c2 != ',' || !in.eof()) {
-      throw ConfigError(
-          "--pose", "expected x,y,yaw (three numbers separated by commas), got '" + pose_ + "'");
-    }
     const worlds::WorldDescription world = sim::loadWorldFile(world_);
     const auto scene = sensors::makeEmbreeScene(world);
     sensors::LidarConfig config;
     config.columns = columns_;
     sensors::LidarModel model(config, *scene, world, seed_);
-    // The robot stands on the terrain at (x, y): base_link on the axle plane, wheels of 0.30 m.
-    const double z = world.terrain.height(x, y) + 0.30;
-    SE3 start = SE3::fromXyYaw(x, y, yaw);
-    start = SE3(start.rotation(), Vec3(x, y, z));
+    const SE3 start = standingPose(world, pose_);
     Vec6 twist = Vec6::Zero();
     twist(0) = speed_;
     const sensors::ConstantTwistTrajectory truth(start, twist);

@@ -12,6 +12,9 @@ directory, when there is only one):
                                             T&R-estimated side by side
   figures/error_budget_<scenario>.png       the error budget along the route, one panel per repeat:
                                             localization, control and measurement error
+  figures/weather_scans_<scenario>.png      when the run's drives had weather: its weather_scans.png
+                                            (the LiDAR and the radar at one pose, clear and in each
+                                            weather of the run), copied as it is
   report.html                               metrics table (one row per repeat and "all"), event
                                             counters, teach, timing, the figures
 A missing or incomplete run directory is an error naming the file and what is missing (exit 1).
@@ -24,6 +27,7 @@ import json
 import math
 import os
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -126,6 +130,8 @@ def load_run(run_dir):
     run = {"dir": run_dir, "metrics": metrics, "georef": georef,
            "map_png": require_file(run_dir, "world_map.png"),
            "teach": read_csv(run_dir, "teach/truth.csv", ("x_m", "y_m")), "repeats": []}
+    weather_png = run_dir / "weather_scans.png"
+    run["weather_png"] = weather_png if weather_png.is_file() else None
     if len(run["teach"]["x_m"]) < 2:
         raise ReportError(f"{run_dir / 'teach/truth.csv'}: fewer than 2 rows: no teach path to draw")
     for rep in metrics["repeats"]:
@@ -586,6 +592,15 @@ def main():
                               "true one), control error (the estimated lateral error the controller "
                               "leaves) and measurement error (GPS-measured minus true lateral error), "
                               "at the samples the metrics count."))
+    for run in runs:
+        if run["weather_png"] is None:
+            continue
+        name = f"weather_scans_{run['label']}.png"
+        shutil.copyfile(run["weather_png"], figures_dir / name)
+        figures.append((name, f"{run['label']}: the LiDAR (left: from above and, below, from the "
+                              "side; points coloured by range) and the radar (right) standing at one "
+                              "pose of the teach path, in clear weather and in each weather of the "
+                              "run's drives (rtr weather scans draws the same for any pose)."))
     plot_error_box(runs, figures_dir / "lateral_error_box.png")
     figures.append(("lateral_error_box.png",
                     "|lateral error| per route, the samples the metrics count (the Navigator driving; "
