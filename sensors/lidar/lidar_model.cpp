@@ -78,6 +78,8 @@ void LidarConfig::validate() const {
               "repeatability_snr250_m", "must be > 0 and at most repeatability_snr100_m");
   checkConfig(repeatability_snr100_m <= repeatability_snr12_m && repeatability_snr12_m <= 10.0,
               "repeatability_snr12_m", "must be at least repeatability_snr100_m and <= 10 m");
+  checkConfig(beam_exit_diameter_m >= 0.0 && beam_exit_diameter_m <= 0.1, "beam_exit_diameter_m",
+              "must be in [0, 0.1] m");
   checkConfig(beam_divergence_deg > 0.0 && beam_divergence_deg <= 10.0, "beam_divergence_deg",
               "must be in (0, 10] deg");
   checkConfig(divergence_rays >= 2 && divergence_rays <= 256, "divergence_rays",
@@ -130,6 +132,7 @@ void LidarModel::setWeather(const worlds::Weather& weather, std::uint64_t seed, 
   LidarWeatherOptics optics;
   optics.beam_sigma_rad =
       config_.beam_divergence_deg * kDeg / (2.0 * std::sqrt(2.0 * std::log(2.0)));
+  optics.beam_waist_sigma_m = config_.beam_exit_diameter_m / (2.0 * std::sqrt(2.0 * std::log(2.0)));
   optics.floor_power = config_.floor_reflectivity / (config_.floor_range_m * config_.floor_range_m);
   optics.min_range_m = config_.min_range_m;
   optics.max_range_m = config_.max_range_m;

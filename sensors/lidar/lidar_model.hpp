@@ -94,6 +94,11 @@ struct LidarConfig {
   /// surface. Off: one ray per beam, gaps still let the central ray pass.
   bool beam_divergence = true;
   double beam_divergence_deg = 0.18;
+  /// Diameter of a beam where it leaves the sensor: the OS1 datasheet's "beam diameter exiting
+  /// sensor", 10 mm, read as a full width at half maximum like the divergence. Near the sensor it,
+  /// not the divergence, sets how wide a beam is (a flake 1 m out meets a 10 mm beam, not a 3 mm
+  /// one); the falling-snow model uses it (lidar_weather.hpp).
+  double beam_exit_diameter_m = 0.010;
   int divergence_rays = 8;
   /// Resolve every beam into sub-rays, not only at gaps and edges (exact, divergence_rays times
   /// the rays; for tests and reference runs).
@@ -143,6 +148,8 @@ struct LidarConfig {
     RTR_FIELD(a, beam_divergence,
               "resolve beams into sub-rays over their footprint at gaps and edges");
     RTR_FIELD(a, beam_divergence_deg, "full width at half maximum of a beam (OS1-128: 0.18 deg)");
+    RTR_FIELD(a, beam_exit_diameter_m,
+              "beam diameter leaving the sensor, full width at half maximum (OS1: 10 mm)");
     RTR_FIELD(a, divergence_rays, "sub-rays of a resolved beam");
     RTR_FIELD(a, divergence_everywhere,
               "resolve every beam into sub-rays, not only at gaps and edges (reference)");

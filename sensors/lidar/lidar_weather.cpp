@@ -11,15 +11,14 @@ namespace {
 
 constexpr double kSpeedOfLight = 299792458.0;  // m/s
 constexpr double kPi = std::numbers::pi;
-// Gamma(5/2) = 3 sqrt(pi) / 4.
-constexpr double kGamma52 = 0.75 * 1.7724538509055160273;
 // Steps of the soft-return integral: the fog's profile is tabulated once (fine), a dust cloud's is
 // integrated per beam (a sixteenth of the pulse: the peak within about 1%).
 constexpr double kFogStepM = 0.05;
 constexpr int kDustStepsPerPulse = 16;
 constexpr int kMaxProfile = 256;
 
-// Gunn and Marshall (1958) as used by Hahner et al. (CVPR 2022), R in mm/h: N0 in 1/(m^3 mm),
+// Gunn and Marshall (1958) as tabulated by Rasshofer et al. (Adv. Radio Sci. 9, 2011, Table 3)
+// and used by Hahner et al. (CVPR 2022), R in mm/h: N0 in 1/(m^3 mm),
 // Lambda in 1/mm.
 double snowN0(double rate) { return 7.6e3 * std::pow(rate, -0.87); }
 double snowLambda(double rate) { return 2.55 * std::pow(rate, -0.48); }
@@ -39,8 +38,32 @@ int poisson(Rng& rng, double mean, double exp_minus_mean) {
   return k;
 }
 
-// A uniform in (0, 1]: safe under a logarithm.
-double openUniform(Rng& rng) { return 1.0 - rng.uniform(); }
+// Vose's alias method (Vose 1991, IEEE Trans. Softw. Eng. 17(9)): cells scaled to a mean of 1;
+// each cell below 1 keeps its share and lends the rest to one above.
+void makeAliasTable(const std::vector<double>& weight, double total, std::vector<float>& keep,
+                    std::vector<std::int32_t>& alias) {
+  const std::size_t n = weight.size();
+  std::vector<double> scaled(n);
+  std::vector<std::int32_t> small, large;
+  for (std::size_t k = 0; k < n; ++k) {
+    scaled[k] = weight[k] * static_cast<double>(n) / total;
+    (scaled[k] < 1.0 ? small : large).push_back(static_cast<std::int32_t>(k));
+  }
+  keep.assign(n, 1.0f);
+  alias.resize(n);
+  for (std::size_t k = 0; k < n; ++k) alias[k] = static_cast<std::int32_t>(k);
+  while (!small.empty() && !large.empty()) {
+    const std::int32_t s = small.back(), l = large.back();
+    small.pop_back();
+    keep[s] = static_cast<float>(scaled[s]);
+    alias[s] = l;
+    scaled[l] -= 1.0 - scaled[s];
+    if (scaled[l] < 1.0) {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+}
 
 }  // namespace
 
@@ -86,12 +109,7 @@ LidarWeather::LidarWeather(const worlds::Weather& weather, const LidarWeatherCon
     // D in mm (1e-6 m^2 per mm^2).
     alpha_precip_ = config_.precipitation_extinction_efficiency * 0.25 * kPi * 2.0 * n0_ /
                     std::pow(lambda_mm_, 3) * 1e-6;
-    const double s2 = optics_.beam_sigma_rad * optics_.beam_sigma_rad;
-    k_m2_ = rho_particle_ / (8.0 * s2 * optics_.floor_power);
-    // lambda = (8 pi s^2 / 9) k^(3/4) integral N(D) D^(3/2) dD, D in m = 1e-3 D_mm.
-    lambda_draw_ = 8.0 * kPi * s2 / 9.0 * std::pow(k_m2_, 0.75) * std::pow(1e-3, 1.5) * n0_ *
-                   kGamma52 / std::pow(lambda_mm_, 2.5);
-    exp_minus_lambda_ = std::exp(-lambda_draw_);
+    makeParticleTables();
   }
 
   fog_kernel_ = makeKernel(kFogStepM);
@@ -103,31 +121,57 @@ LidarWeather::LidarWeather(const worlds::Weather& weather, const LidarWeatherCon
     dust_tables_.push_back(makeSoftTable(alpha_bg + (config_.attenuation ? alpha : 0.0),
                                          alpha / config_.dust_lidar_ratio_sr));
   }
+}
 
-  if (lambda_draw_ > 0.0) {
-    // Expected one-way shadow of the drawn particles in front of R: integral N(D) sigma(D)
-    // integral_{r_min}^{min(R, r_max)} (1 - (r / r_max)^4) dr dD (the Gaussian beam's power within
-    // the drawn disc is 1 - (r / r_max)^4).
-    const double d_hi_mm = 30.0 / lambda_mm_;
-    const int nd = 600;
-    const double dd = d_hi_mm / nd;
-    const double r_hi = std::sqrt(std::sqrt(k_m2_) * d_hi_mm * 1e-3);
-    const int nr = 128;
-    shadow_step_m_ = r_hi / nr;
-    shadow_depth_.assign(nr + 1, 0.0);
-    const double r0 = optics_.min_range_m;
-    for (int i = 0; i < nd; ++i) {
-      const double d_mm = (i + 0.5) * dd, d_m = 1e-3 * d_mm;
-      const double weight = n0_ * std::exp(-lambda_mm_ * d_mm) * dd * 0.25 * kPi * d_m * d_m;
-      const double rmax = std::sqrt(std::sqrt(k_m2_) * d_m), rmax4 = std::pow(rmax, 4);
-      if (rmax <= r0) continue;
-      auto G = [&](double x) { return x - std::pow(x, 5) / (5.0 * rmax4); };
-      for (int j = 0; j <= nr; ++j) {
-        const double R = std::min(j * shadow_step_m_, rmax);
-        if (R > r0) shadow_depth_[j] += weight * (G(R) - G(r0));
-      }
+double LidarWeather::beamVariance(double r) const {
+  const double spread = optics_.beam_sigma_rad * r;
+  return optics_.beam_waist_sigma_m * optics_.beam_waist_sigma_m + spread * spread;
+}
+
+double LidarWeather::detectableDisc2(double d_m, double r) const {
+  // At the beam's centre P = rho_p (pi D^2 / 4) / (2 pi s^2) / r^2 = A P_f / s^2; off it by
+  // exp(-x^2 / 2 s^2), so P > P_f on x^2 < 2 s^2 ln(A / s^2).
+  const double a = rho_particle_ * d_m * d_m / (8.0 * r * r * optics_.floor_power);
+  const double s2 = beamVariance(r);
+  return a > s2 ? 2.0 * s2 * std::log(a / s2) : 0.0;
+}
+
+void LidarWeather::makeParticleTables() {
+  // Diameters up to 20 / Lambda (the rest of N(D) D^2 is below 1e-5); ranges up to where the
+  // largest is detectable at the beam's centre with no spread: s^2 >= (sigma_theta r)^2, so
+  // A > s^2 needs r^4 < rho_p D^2 / (8 sigma_theta^2 P_f).
+  constexpr int kDiameterCells = 256, kRangeCells = 256;
+  const double d_hi = 20e-3 / lambda_mm_;
+  const double s_theta2 = optics_.beam_sigma_rad * optics_.beam_sigma_rad;
+  const double r_hi =
+      std::sqrt(std::sqrt(rho_particle_ / (8.0 * s_theta2 * optics_.floor_power)) * d_hi);
+  const double r0 = optics_.min_range_m;
+  d_step_m_ = d_hi / kDiameterCells;
+  r_cells_ = kRangeCells;
+  r_step_m_ = std::max(r_hi - r0, 1e-3) / kRangeCells;
+  std::vector<double> weight(static_cast<std::size_t>(kDiameterCells) * kRangeCells, 0.0);
+  shadow_depth_.assign(kRangeCells + 1, 0.0);
+  double total = 0.0;
+  for (int i = 0; i < kDiameterCells; ++i) {
+    const double d_m = (i + 0.5) * d_step_m_;
+    // N(D) dD in 1/m^3 (N0 per mm of diameter).
+    const double n = n0_ * std::exp(-lambda_mm_ * 1e3 * d_m) * 1e3 * d_step_m_;
+    const double sigma = 0.25 * kPi * d_m * d_m;
+    double shadow = 0.0;
+    for (int j = 0; j < kRangeCells; ++j) {
+      const double r = r0 + (j + 0.5) * r_step_m_;
+      const double x2 = detectableDisc2(d_m, r);
+      const double w = n * kPi * x2 * r_step_m_;
+      weight[static_cast<std::size_t>(i) * kRangeCells + j] = w;
+      total += w;
+      // The Gaussian beam's power inside the drawn disc: 1 - exp(-x^2 / 2 s^2).
+      shadow += n * sigma * (1.0 - std::exp(-x2 / (2.0 * beamVariance(r)))) * r_step_m_;
+      shadow_depth_[j + 1] += shadow;
     }
   }
+  lambda_draw_ = total;
+  exp_minus_lambda_ = std::exp(-lambda_draw_);
+  if (total > 0.0) makeAliasTable(weight, total, keep_, alias_);
 }
 
 double LidarWeather::overlap(double r) const {
@@ -217,7 +261,8 @@ double LidarWeather::dustDepth(const BeamMedium& medium, double r) const {
 
 double LidarWeather::drawnShadowDepth(double r) const {
   if (!hasParticles() || shadow_depth_.empty()) return 0.0;
-  const double x = r / shadow_step_m_;
+  const double x = (r - optics_.min_range_m) / r_step_m_;
+  if (x <= 0.0) return 0.0;
   const int j = static_cast<int>(x);
   if (j >= static_cast<int>(shadow_depth_.size()) - 1) return shadow_depth_.back();
   return shadow_depth_[j] + (x - j) * (shadow_depth_[j + 1] - shadow_depth_[j]);
@@ -303,22 +348,23 @@ void LidarWeather::drawParticles(Rng& rng, const BeamMedium& medium, double limi
   if (!hasParticles()) return;
   const std::size_t first = out.size();
   const int n = poisson(rng, lambda_draw_, exp_minus_lambda_);
-  const double sqrt_k = std::sqrt(k_m2_);
-  for (int i = 0; i < n; ++i) {
-    // D ~ Gamma(5/2, 1/Lambda) = Gamma(2) + Gamma(1/2); r / r_max = u = (U1 U2)^(1/3); the
-    // lateral offset's square uniform over the disc where the particle is detectable.
-    const double z = rng.normal();
-    const double d_m =
-        1e-3 * (-std::log(openUniform(rng) * openUniform(rng)) + 0.5 * z * z) / lambda_mm_;
-    const double log_u = std::log(openUniform(rng) * openUniform(rng)) / 3.0;
-    const double x2_fraction = rng.uniform();
-    const double r = std::exp(log_u) * std::sqrt(sqrt_k * d_m);
-    if (r < optics_.min_range_m || r >= limit) continue;
-    // exp(-x^2 / 2 s^2) with x^2 = x2_fraction 8 s^2 ln(1 / u) is u^(4 x2_fraction); a flake
-    // intercepts at most the whole beam (a large one close to the sensor).
-    const double s = optics_.beam_sigma_rad * r;
-    const double fraction = std::min(
-        1.0, 0.25 * kPi * d_m * d_m * std::exp(4.0 * x2_fraction * log_u) / (2.0 * kPi * s * s));
+  for (int k = 0; k < n; ++k) {
+    // A cell by its expected count (the alias table), a point uniform in it, x^2 uniform on its
+    // disc.
+    const double u = rng.uniform() * static_cast<double>(keep_.size());
+    const auto cell = std::min(static_cast<std::size_t>(u), keep_.size() - 1);
+    const std::ptrdiff_t index = u - static_cast<double>(cell) < keep_[cell]
+                                     ? static_cast<std::ptrdiff_t>(cell)
+                                     : alias_[cell];
+    const double d_m = (static_cast<double>(index / r_cells_) + rng.uniform()) * d_step_m_;
+    const double r =
+        optics_.min_range_m + (static_cast<double>(index % r_cells_) + rng.uniform()) * r_step_m_;
+    const double x2 = rng.uniform() * detectableDisc2(d_m, r);
+    if (r >= limit) continue;
+    // A flake intercepts at most the whole beam (a large one close to the sensor).
+    const double s2 = beamVariance(r);
+    const double fraction =
+        std::min(1.0, 0.25 * kPi * d_m * d_m * std::exp(-x2 / (2.0 * s2)) / (2.0 * kPi * s2));
     const double power =
         rho_particle_ * fraction * overlap(r) / (r * r) * twoWayTransmission(medium, r);
     out.push_back({r, power, fraction});

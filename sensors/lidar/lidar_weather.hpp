@@ -13,16 +13,16 @@
 //    the medium's candidate return.
 //  - Falling snow and rain (Kilic et al. 2021, LISA; Hahner et al., CVPR 2022): particles of an
 //    exponential size distribution N(D) = N0 exp(-Lambda D) are drawn inside each beam's Gaussian
-//    cone, only where one could be detected: a particle of diameter D at range r and lateral
-//    offset x intercepts the fraction f = (pi D^2 / 4) exp(-x^2 / 2 s^2) / (2 pi s^2) of the beam
-//    (s = sigma_theta r) and returns P = rho_p f / r^2; with the floor P_f this is the region
-//    r < r_max(D) = (rho_p D^2 / (8 sigma_theta^2 P_f))^(1/4), x^2 < 8 s^2 ln(r_max / r), whose
-//    expected particle count per beam is lambda = (8 pi sigma_theta^2 / 9) integral N(D) r_max^3 dD
-//    = (8 pi sigma_theta^2 / 9) k^(3/4) N0 Gamma(5/2) / Lambda^(5/2) with r_max^4 = k D^2. A
-//    Poisson count is drawn per beam, D from Gamma(5/2, 1/Lambda), r / r_max as the product of two
-//    Beta(3, 1) variables (density 9 u^2 ln(1/u)), x^2 uniform. Drawn particles shadow the beam
-//    behind them by f; the shadows of the undrawn ones are in alpha (their expectation is
-//    subtracted from alpha so that the mean optical depth is alpha r).
+//    profile, only where one could be detected: a particle of diameter D at range r and lateral
+//    offset x intercepts the fraction f = (pi D^2 / 4) exp(-x^2 / 2 s^2) / (2 pi s^2) of the beam,
+//    s^2 = s_0^2 + (sigma_theta r)^2 (the beam leaves the sensor s_0 wide and spreads by its
+//    divergence), and returns P = rho_p f / r^2. With the floor P_f and A = rho_p D^2 / (8 r^2 P_f)
+//    the detectable disc is x^2 < 2 s^2 ln(A / s^2); the expected count per beam, lambda =
+//    integral N(D) integral pi x_max^2 dr dD, and its distribution over (D, r) are tabulated once
+//    per weather. A Poisson count is drawn per beam, each particle's (D, r) from the table and x^2
+//    uniform on its disc. Drawn particles shadow the beam behind them by f; the shadows of the
+//    undrawn ones are in alpha (their expectation is subtracted from alpha so that the mean
+//    optical depth is alpha r).
 // A LidarWeather is read-only after construction; per-beam state lives in BeamMedium.
 #include <array>
 #include <cstdint>
@@ -106,8 +106,9 @@ struct LidarWeatherConfig {
 
 /// What the weather needs to know of the sensor.
 struct LidarWeatherOptics {
-  double beam_sigma_rad = 0.0;  ///< Standard deviation of the Gaussian beam (FWHM / 2.3548).
-  double floor_power = 0.0;     ///< Detection floor, relative units (rho / r^2).
+  double beam_sigma_rad = 0.0;      ///< Standard deviation of the Gaussian beam (FWHM / 2.3548).
+  double beam_waist_sigma_m = 0.0;  ///< Its standard deviation where it leaves the sensor.
+  double floor_power = 0.0;         ///< Detection floor, relative units (rho / r^2).
   double min_range_m = 0.0;
   double max_range_m = 0.0;
 };
@@ -194,6 +195,11 @@ class LidarWeather {
                                double limit_m) const;
   double dustDepth(const BeamMedium& medium, double range_m) const;
   double drawnShadowDepth(double range_m) const;
+  // The beam's variance s^2(r) and the squared radius of the disc where a particle of diameter
+  // d_m at range r is above the floor (0: nowhere).
+  double beamVariance(double r) const;
+  double detectableDisc2(double d_m, double r) const;
+  void makeParticleTables();
 
   LidarWeatherConfig config_;
   LidarWeatherOptics optics_;
@@ -207,11 +213,17 @@ class LidarWeather {
   SoftTable fog_table_;
   // Per dust cloud, for beams that start inside it (fog and precipitation included).
   std::vector<SoftTable> dust_tables_;
-  // Precipitation: N(D) = n0_ exp(-lambda_mm_ D), r_max^4 = k_ D^2 (SI).
-  double n0_ = 0.0, lambda_mm_ = 1.0, rho_particle_ = 0.0, k_m2_ = 0.0, lambda_draw_ = 0.0;
+  // Precipitation: N(D) = n0_ exp(-lambda_mm_ D); lambda_draw_ particles per beam.
+  double n0_ = 0.0, lambda_mm_ = 1.0, rho_particle_ = 0.0, lambda_draw_ = 0.0;
   double exp_minus_lambda_ = 1.0;
-  // Expected optical depth of the drawn particles' shadows in front of r, on a grid.
-  double shadow_step_m_ = 0.0;
+  // The detectable particles' distribution over cells (D_i, r_j), D = (i + 1/2) d_step,
+  // r = r0 + (j + 1/2) r_step, index i * r_cells + j, as a Walker alias table (Vose 1991): cell
+  // k is drawn with probability (keep_[k] + sum of keep-complements aliased to k) / cells, O(1).
+  double d_step_m_ = 0.0, r_step_m_ = 0.0;
+  int r_cells_ = 0;
+  std::vector<float> keep_;
+  std::vector<std::int32_t> alias_;
+  // Expected optical depth of the drawn particles' shadows in front of r0 + j r_step.
   std::vector<double> shadow_depth_;
 };
 

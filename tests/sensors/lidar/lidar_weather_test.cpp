@@ -262,8 +262,9 @@ TEST(LidarWeather, ASurfaceKeepsItsReturnWhereItOutshinesTheFog) {
 }
 
 // Expected particles per beam by direct integration: the density N(D) times the volume of the
-// beam's cone where a particle of diameter D would be above the floor, optionally with the
-// overlap and the extinction in front of it, from min_range_m on.
+// beam where a particle of diameter D would be above the floor, optionally with the overlap and
+// the extinction in front of it, from min_range_m on. The beam's width at r: its exit width and
+// its divergence, s^2 = s_0^2 + (sigma_theta r)^2.
 double particlesPerBeam(const LidarConfig& c, const LidarWeather& w, bool with_losses) {
   const double s_theta = beamSigma(c), p_floor = floorPower(c);
   const double alpha = w.precipitationExtinction_per_m();
@@ -275,7 +276,8 @@ double particlesPerBeam(const LidarConfig& c, const LidarWeather& w, bool with_l
     const double sigma = 0.25 * kPi * std::pow(1e-3 * d_mm, 2);
     const double dr = 0.01;
     for (double r = c.min_range_m + 0.5 * dr; r < 40.0; r += dr) {
-      const double s = s_theta * r;
+      const double s0 = c.beam_exit_diameter_m / 2.3548200450309493;  // FWHM / (2 sqrt(2 ln 2))
+      const double s = std::hypot(s0, s_theta * r);
       double p_centre = w.particleReflectivity() * sigma / (2.0 * kPi * s * s) / (r * r);
       if (with_losses) {
         const double xi =
@@ -425,7 +427,7 @@ TEST(LidarWeather, StrongestReturnKeepsASurfaceThatOutshinesTheFlakes) {
   const auto [first_flakes, first_walls] = run(false);
   const auto [strongest_flakes, strongest_walls] = run(true);
   EXPECT_GT(first_flakes, 2000);
-  EXPECT_LT(strongest_flakes, first_flakes / 10);
+  EXPECT_LT(strongest_flakes, first_flakes / 5);  // most flakes are fainter than the wall
   EXPECT_EQ(first_flakes + first_walls, strongest_flakes + strongest_walls);
 }
 
