@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 
@@ -100,6 +101,9 @@ std::map<std::string, int> repeatCounters(const navigation::NavigatorStatus& st,
           {"odometry_failures", st.odometry_failures},
           {"mpc_failures", st.mpc_failures},
           {"scans_received", st.scans},
+          {"scans_processed", st.scans_processed},
+          // Points the stack extracted from them (scan_points / scans_processed: per scan).
+          {"scan_points", static_cast<int>(std::min<std::int64_t>(st.scan_points, INT32_MAX))},
           {"rejected_commands", r.final_state.rejected_commands},
           {"collisions", r.final_state.collisions},
           {"fault_radar_dropped", fc.radar_dropped},

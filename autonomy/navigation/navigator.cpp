@@ -196,6 +196,8 @@ bool Navigator::processesScans() const {
 
 void Navigator::onScan(std::optional<SensorPoints> points, Time scan_stamp) {
   if (!points) return;  // the other sensor's scan
+  ++status_.scans_processed;
+  status_.scan_points += static_cast<std::int64_t>(points->cloud.points.size());
   last_points_ = points->cloud;
   if (status_.state == NavigatorState::kTeach) {
     onTeachScan(*points);

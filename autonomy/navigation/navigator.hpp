@@ -33,6 +33,7 @@
 // reported by the MPC are for reporting only. Nothing here reads a clock; same messages ->
 // identical commands. Map-file errors throw mapping::MapStoreError from startTeach/startRepeat (not
 // per message).
+#include <cstdint>
 #include <deque>
 #include <filesystem>
 #include <future>
@@ -153,6 +154,10 @@ struct NavigatorStatus {
   double path_remaining_m = 0.0;
   int map_vertices = 0;         ///< Vertices written (teach) or loaded (repeat).
   int scans = 0;                ///< Radar scans received (all states).
+  int scans_processed = 0;      ///< Scans of the pipeline's sensor it extracted points from.
+  /// Points the pipeline extracted from them (radar: the detector's; LiDAR: after cropping and
+  /// voxel downsampling), for the points per scan of a drive.
+  std::int64_t scan_points = 0;
   int gyro_samples = 0;
   int odometry_failures = 0;    ///< Scans the odometry rejected (in a repeat: counted when used).
   int localization_failures = 0;///< Scans not localized (poor match or lost), counted when used.
