@@ -23,6 +23,7 @@ void deriveSettings(Scenario& sc) {
   sc.simulation.gyro_period_s = gyroPeriod(sc.modules);
   sc.simulation.gps_period_s = gpsPeriod(sc.modules);
   sc.modules.lidar.T_robot_lidar = sc.calibration.T_robot_lidar.pose();
+  sc.modules.lidar.thread_nice = sc.simulation.lidar_nice;
   // The stack is told the calibration, errors included; the simulated sensors keep the mounts.
   sc.navigator.odometry.T_robot_sensor = RobotCalibration::stackExtrinsic(
       sc.calibration.T_robot_radar, sc.calibration.radar_extrinsic_error);

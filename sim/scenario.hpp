@@ -7,7 +7,8 @@
 //   vehicle: {model: warthog, warthog: {...}, kinematic: {...}}  # Bullet or first-order lags
 //   sensors: {radar: {...}, gyro: {...}, gps: {...}}
 //   calibration: {T_robot_radar: POSE, T_robot_gyro: POSE, T_robot_gps: POSE}  # the mounts
-//   simulation: {control_period_s, radar_workers, radar_nice, max_sim_time_s, latency: {radar_s, ...}}
+//   simulation: {control_period_s, radar_workers, radar_nice, lidar_nice, max_sim_time_s,
+//                latency: {radar_s, ...}}
 //   phases:                            # a teach first, then repeat phases
 //     - kind: teach
 //       pilot: {speed_mps: 1.0, lateral_offset_m: 0.0, wander_m: 0.03, distance_m: 0, ...}

@@ -106,6 +106,8 @@ void SimulatorConfig::validate() const {
               "must be in [0, 64], got " + std::to_string(lidar_workers));
   checkConfig(radar_nice >= 0 && radar_nice <= 19, "radar_nice",
               "must be in [0, 19], got " + std::to_string(radar_nice));
+  checkConfig(lidar_nice >= 0 && lidar_nice <= 19, "lidar_nice",
+              "must be in [0, 19], got " + std::to_string(lidar_nice));
   try {
     latency.validate();
   } catch (const ConfigError& e) {
@@ -153,7 +155,7 @@ class Simulator::Loop {
   /// Hands the radar and LiDAR models to their render pools and takes the scan timing from them.
   void startScans();
   void startStream(ScanStream& stream, std::vector<std::unique_ptr<ScanSensor>> sensors,
-                   int workers, const char* workers_key, Time latency);
+                   int workers, const char* workers_key, Time latency, int nice);
   /// Asks the command source at the control ticks due by now and applies the commands whose
   /// latency has passed; true when the source is done.
   bool commands();
@@ -230,9 +232,11 @@ void Simulator::Loop::startScans() {
   im_.streams.clear();
   im_.streams.resize(2);
   startStream(im_.streams[0], asScanSensors<RadarSensor, RadarStreamSensor>(parts.radars),
-              config.radar_workers, "radar_workers", Time::fromSeconds(config.latency.radar_s));
+              config.radar_workers, "radar_workers", Time::fromSeconds(config.latency.radar_s),
+              config.radar_nice);
   startStream(im_.streams[1], asScanSensors<LidarSensor, LidarStreamSensor>(parts.lidars),
-              config.lidar_workers, "lidar_workers", Time::fromSeconds(config.latency.lidar_s));
+              config.lidar_workers, "lidar_workers", Time::fromSeconds(config.latency.lidar_s),
+              config.lidar_nice);
   // The truth history must reach back to the start of the oldest scan not yet rendered.
   keep_ = Time::fromSeconds(2.0);
   for (const ScanStream& s : im_.streams) {
@@ -243,7 +247,7 @@ void Simulator::Loop::startScans() {
 // Each scan's last sample's time after its start comes from the model.
 void Simulator::Loop::startStream(ScanStream& stream,
                                   std::vector<std::unique_ptr<ScanSensor>> sensors, int workers,
-                                  const char* workers_key, Time latency) {
+                                  const char* workers_key, Time latency, int nice) {
   if (sensors.empty()) return;
   stream.scan_period = sensors.front()->scanPeriod();
   stream.last_sample_offset = sensors.front()->lastSampleTime();
@@ -253,7 +257,7 @@ void Simulator::Loop::startStream(ScanStream& stream,
     throw ConfigError(workers_key, "one sensor model per render worker is needed");
   }
   stream.pool = std::make_unique<RenderPool>(std::move(sensors), threaded, sim_.after_render_,
-                                             std::size_t{8}, sim_.config_.radar_nice);
+                                             std::size_t{8}, nice);
 }
 
 RunResult Simulator::Loop::run() {

@@ -79,14 +79,18 @@ struct SimulatorConfig {
   /// Worker threads rendering LiDAR scans (0 = on the simulation thread); like radar_workers,
   /// the output does not depend on it.
   int lidar_workers = 1;
-  /// Nice level of the scanning sensors' threads (radar and LiDAR render workers and the models'
-  /// own workers;
-  /// sensors::lowerThreadPriority()), 0 = the default priority. The ray casting has slack until
-  /// its scan is due, while the physics, the commands and the Navigator's scan job are on the
-  /// critical path: at 19 the radar takes whatever core they leave free. Results do not depend on it.
-  /// Short CI repeat on 2 cores, 10 alternating pairs: median real-time factor 11.6x at 0, 13.0x
-  /// at 19 (identical metrics.json).
+  /// Nice level of the radar's threads (its render workers and the model's own workers;
+  /// sensors::lowerThreadPriority()), 0 = the default priority. The radar's ray casting has slack
+  /// until its scan is due, while the physics, the commands and the Navigator's scan job are on
+  /// the critical path: at 19 the radar takes whatever core they leave free. Results do not
+  /// depend on it. Short CI repeat on 2 cores, 10 alternating pairs: median real-time factor
+  /// 11.6x at 0, 13.0x at 19 (identical metrics.json).
   int radar_nice = 19;
+  /// Nice level of the LiDAR's threads (its render workers and the model's own workers). The
+  /// LiDAR scan costs four times the radar's and the simulation thread waits for it at the
+  /// control tick after next: it has no slack, and at 19 a render thread that loses its core to
+  /// the Navigator's scan job holds up the whole scan (docs/performance.md §2.1).
+  int lidar_nice = 0;
   LatencyConfig latency;
 
   template <class Archive>
@@ -103,7 +107,9 @@ struct SimulatorConfig {
     RTR_FIELD(a, lidar_workers,
               "threads rendering LiDAR scans (0: on the simulation thread); results do not vary");
     RTR_FIELD(a, radar_nice,
-              "nice level of all radar and LiDAR threads (0: default priority); results do not vary");
+              "nice level of the radar's threads (0: default priority); results do not vary");
+    RTR_FIELD(a, lidar_nice,
+              "nice level of the LiDAR's threads (0: default priority); results do not vary");
     RTR_FIELD(a, latency, "delivery delay of each message stream to the stack");
   }
   void validate() const;

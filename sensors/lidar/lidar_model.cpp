@@ -88,6 +88,7 @@ void LidarConfig::validate() const {
   checkConfig(max_gap_crossings >= 0 && max_gap_crossings <= 64, "max_gap_crossings",
               "must be in [0, 64]");
   checkConfig(threads >= 0 && threads <= 256, "threads", "must be in [0, 256] (0: 2)");
+  checkConfig(thread_nice >= 0 && thread_nice <= 19, "thread_nice", "must be in [0, 19]");
   weather_effects.validate();
 }
 
@@ -119,7 +120,7 @@ LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster,
   central_.resize(static_cast<std::size_t>(B) * C);
   column_points_.resize(C);
   const int threads = config_.threads == 0 ? 2 : config_.threads;
-  pool_ = std::make_unique<WorkerPool>(threads);
+  pool_ = std::make_unique<WorkerPool>(threads, config_.thread_nice);
   for (int w = 0; w < threads; ++w) scratch_.push_back(std::make_unique<LidarColumnScratch>());
 }
 

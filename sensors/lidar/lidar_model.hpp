@@ -111,6 +111,9 @@ struct LidarConfig {
   /// Worker threads of scan(), the caller included. 0: the simulator chooses (2 when the model
   /// is used alone). Scans are identical at any count.
   int threads = 0;
+  /// Nice level of the workers scan() starts (sensors::lowerThreadPriority(); 0: default
+  /// priority). The simulator sets it from SimulatorConfig::lidar_nice; scans do not depend on it.
+  int thread_nice = 0;
 
   /// Weather physics (lidar_weather.hpp): extinction, soft returns of fog and dust, particles of
   /// snow and rain. Only applies once LidarModel::setWeather has been given weather.
@@ -151,6 +154,7 @@ struct LidarConfig {
     RTR_FIELD(a, return_merge_m, "sub-ray hits closer than this in range form one return");
     RTR_FIELD(a, max_gap_crossings, "most gap surfaces a ray passes before it stops");
     RTR_FIELD(a, threads, "worker threads of scan() (0: 2; scans do not depend on it)");
+    RTR_DERIVED(a, thread_nice, "simulation.lidar_nice");
     RTR_FIELD(a, weather_effects, "the weather's effects on the LiDAR (each a switch)");
   }
   void validate() const;

@@ -209,6 +209,20 @@ TEST_F(ScenarioFiles, ReadsTheDayChange) {
                 "<= 0.5");
 }
 
+// Each scanning sensor's threads get their own nice level: the radar's has slack, the LiDAR's not.
+TEST_F(ScenarioFiles, EachScanningSensorGetsItsOwnNiceLevel) {
+  const Scenario defaults =
+      loadScenario(write("nice_default.yaml", "world: world.yaml\nphases: [{kind: teach}]\n"));
+  EXPECT_EQ(defaults.modules.radar.thread_nice, 19);
+  EXPECT_EQ(defaults.modules.lidar.thread_nice, 0);
+  const Scenario set = loadScenario(write(
+      "nice_set.yaml",
+      "world: world.yaml\nsimulation: {radar_nice: 5, lidar_nice: 7}\nphases: [{kind: teach}]\n"));
+  EXPECT_EQ(set.modules.radar.thread_nice, 5);
+  EXPECT_EQ(set.modules.lidar.thread_nice, 7);
+  EXPECT_EQ(set.simulation.lidar_nice, 7);
+}
+
 // A calibration error reaches the stack's extrinsic and not the simulated sensor's mount.
 TEST_F(ScenarioFiles, AnExtrinsicErrorIsWhatTheStackIsToldNotTheMount) {
   const fs::path f =

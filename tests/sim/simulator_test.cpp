@@ -422,6 +422,9 @@ TEST(Simulator, RejectsBadConfigNamingTheKey) {
   EXPECT_EQ(messageOf(config), "radar_nice: must be in [0, 19], got 20");
   config.radar_nice = -1;
   EXPECT_EQ(messageOf(config), "radar_nice: must be in [0, 19], got -1");
+  config = {};
+  config.lidar_nice = 20;
+  EXPECT_EQ(messageOf(config), "lidar_nice: must be in [0, 19], got 20");
 }
 
 }  // namespace

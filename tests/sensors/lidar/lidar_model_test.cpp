@@ -343,21 +343,22 @@ AnalyticScene busyScene() {
   return s;
 }
 
-TEST(LidarModel, ScansAreTheSameOnAnyNumberOfThreads) {
+TEST(LidarModel, ScansAreTheSameOnAnyNumberOfThreadsAndAnyNiceLevel) {
   const auto world = materials();
   const AnalyticScene scene = busyScene();
   Vec6 twist = Vec6::Zero();
   twist(0) = 2.0;
   twist(5) = 0.3;
   const ConstantTwistTrajectory moving(SE3(), twist);
-  auto run = [&](int threads, std::int64_t index) {
+  auto run = [&](int threads, std::int64_t index, int nice = 0) {
     LidarConfig c;
     c.T_robot_lidar = SE3();
     c.threads = threads;
+    c.thread_nice = nice;
     LidarModel model(c, scene, world, 11);
     return model.scan(moving, Time::fromMillis(100 * index), index);
   };
-  const LidarScan a = run(1, 4), b = run(2, 4), other = run(2, 5);
+  const LidarScan a = run(1, 4), b = run(3, 4, 19), other = run(2, 5);
   ASSERT_EQ(a.points.size(), b.points.size());
   ASSERT_GT(a.points.size(), 30000u);
   for (std::size_t k = 0; k < a.points.size(); ++k) {
