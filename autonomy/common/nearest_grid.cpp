@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace rtr {
@@ -55,42 +56,53 @@ NearestGrid<Dim>::NearestGrid(const std::vector<Point>& points, double cell_m) {
 }
 
 template <int Dim>
-void NearestGrid<Dim>::visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const {
+void NearestGrid<Dim>::visitCell(int ix, int iy, const Point& q, double& best_d2, int& best,
+                                 double& second_d2) const {
   const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
   for (std::uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
     const double d2 = (points_[i] - q).squaredNorm();
     if (d2 < best_d2 || (d2 == best_d2 && index_[i] < best)) {
+      if (best != INT_MAX) second_d2 = std::min(second_d2, best_d2);
       best_d2 = d2;
       best = index_[i];
+    } else {
+      second_d2 = std::min(second_d2, d2);
     }
   }
 }
 
 template <int Dim>
 std::optional<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::nearest(
-    const Point& q, double max_distance) const {
+    const Point& q, double max_distance, double* others_m) const {
+  double others_unused = 0.0;
+  double& others = others_m != nullptr ? *others_m : others_unused;
+  others = std::numeric_limits<double>::infinity();
   if (points_.empty()) return std::nullopt;
   const double max_d2 = max_distance * max_distance;
   // Nothing within reach of the grid's box: no cell to visit.
   const Eigen::Vector2d q2 = q.template head<2>();
   const Eigen::Vector2d box_hi = origin_ + Eigen::Vector2d(nx_, ny_) * cell_m_;
   const Eigen::Vector2d outside = (origin_ - q2).cwiseMax(q2 - box_hi).cwiseMax(0.0);
-  if (outside.squaredNorm() > max_d2) return std::nullopt;
+  if (outside.squaredNorm() > max_d2) {
+    others = std::max(0.0, outside.norm() - kBorderMargin);
+    return std::nullopt;
+  }
   const Eigen::Vector2d rel = (q2 - origin_) * inv_cell_;
   const int cx = static_cast<int>(std::floor(rel.x())), cy = static_cast<int>(std::floor(rel.y()));
   // A candidate must be within max_distance (<= max_d2 accepted, as KdTree<2>::nearest).
-  double best_d2 = max_d2;
+  double best_d2 = max_d2, second_d2 = std::numeric_limits<double>::infinity();
   int best = INT_MAX;
+  double unvisited = std::numeric_limits<double>::infinity();  // bound on the unvisited points
   for (int k = 0;; ++k) {
     // Ring k: the cells at Chebyshev distance k from the query's cell, clipped to the grid.
     const int x_lo = cx - k, x_hi = cx + k, y_lo = cy - k, y_hi = cy + k;
     const int ix0 = std::max(x_lo, 0), ix1 = std::min(x_hi, nx_ - 1);
     for (int iy = std::max(y_lo, 0); iy <= std::min(y_hi, ny_ - 1); ++iy) {
       if (iy == y_lo || iy == y_hi) {
-        for (int ix = ix0; ix <= ix1; ++ix) visitCell(ix, iy, q, best_d2, best);
+        for (int ix = ix0; ix <= ix1; ++ix) visitCell(ix, iy, q, best_d2, best, second_d2);
       } else {
-        if (x_lo >= 0 && x_lo < nx_) visitCell(x_lo, iy, q, best_d2, best);
-        if (x_hi >= 0 && x_hi < nx_) visitCell(x_hi, iy, q, best_d2, best);
+        if (x_lo >= 0 && x_lo < nx_) visitCell(x_lo, iy, q, best_d2, best, second_d2);
+        if (x_hi >= 0 && x_hi < nx_) visitCell(x_hi, iy, q, best_d2, best, second_d2);
       }
     }
     if (x_lo <= 0 && y_lo <= 0 && x_hi >= nx_ - 1 && y_hi >= ny_ - 1) break;  // all visited
@@ -102,15 +114,19 @@ std::optional<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::nearest(
             {q.x() - (origin_.x() + x_lo * cell_m_), origin_.x() + (x_hi + 1) * cell_m_ - q.x(),
              q.y() - (origin_.y() + y_lo * cell_m_), origin_.y() + (y_hi + 1) * cell_m_ - q.y()}) -
         kBorderMargin;
-    if (inner > 0.0 && inner * inner > best_d2) break;
+    if (inner > 0.0 && inner * inner > best_d2) {
+      unvisited = inner;
+      break;
+    }
   }
+  others = std::min(std::sqrt(second_d2), unvisited);
   if (best == INT_MAX) return std::nullopt;
   return Neighbour{best, best_d2};
 }
 
 template <int Dim>
 std::vector<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::radius(const Point& q,
-                                                                          double radius) const {
+                                                                           double radius) const {
   std::vector<Neighbour> out;
   if (points_.empty() || !(radius > 0.0)) return out;
   const double r2 = radius * radius;
@@ -120,8 +136,10 @@ std::vector<typename NearestGrid<Dim>::Neighbour> NearestGrid<Dim>::radius(const
   const auto cell = [&](double v, double origin, int n) {  // clamped before the cast: no overflow
     return static_cast<int>(std::clamp(std::floor((v - origin) * inv_cell_), 0.0, n - 1.0));
   };
-  const int ix0 = cell(q.x() - reach, origin_.x(), nx_), ix1 = cell(q.x() + reach, origin_.x(), nx_);
-  const int iy0 = cell(q.y() - reach, origin_.y(), ny_), iy1 = cell(q.y() + reach, origin_.y(), ny_);
+  const int ix0 = cell(q.x() - reach, origin_.x(), nx_),
+            ix1 = cell(q.x() + reach, origin_.x(), nx_);
+  const int iy0 = cell(q.y() - reach, origin_.y(), ny_),
+            iy1 = cell(q.y() + reach, origin_.y(), ny_);
   for (int iy = iy0; iy <= iy1; ++iy) {
     const std::size_t row = static_cast<std::size_t>(iy) * nx_;
     for (std::uint32_t i = start_[row + ix0]; i < start_[row + ix1 + 1]; ++i) {

@@ -38,16 +38,22 @@ class NearestGrid {
   NearestGrid(const std::vector<Point>& points, double cell_m);
 
   std::size_t size() const { return points_.size(); }
-  /// The closest point within `max_distance` (m), if any.
-  std::optional<Neighbour> nearest(const Point& query, double max_distance) const;
+  /// The closest point within `max_distance` (m), if any. With `others_m`: a lower bound (m) on
+  /// the distance from the query to every point but the one returned (to every point when none
+  /// is), from what the search saw: the second closest point it visited and the cells it did not
+  /// visit. An ICP keeps a pairing while its point moves less than the gap between the two.
+  std::optional<Neighbour> nearest(const Point& query, double max_distance,
+                                   double* others_m = nullptr) const;
   /// All points closer than `radius` (m; strictly, as KdTree<Dim>::radius), closest first, the
   /// lower index first among equally distant ones. Distances are summed over the coordinates in
   /// order, as nanoflann does, so the set and its order are the tree's but for exact ties.
   std::vector<Neighbour> radius(const Point& query, double radius) const;
 
  private:
-  // Visits the points of cell (ix, iy) (inside the grid), keeping the closest in (best_d2, best).
-  void visitCell(int ix, int iy, const Point& q, double& best_d2, int& best) const;
+  // Visits the points of cell (ix, iy) (inside the grid), keeping the closest in (best_d2, best)
+  // and the least squared distance of any other in second_d2.
+  void visitCell(int ix, int iy, const Point& q, double& best_d2, int& best,
+                 double& second_d2) const;
 
   double cell_m_ = 1.0, inv_cell_ = 1.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();  // (x, y) of the lower corner of cell (0, 0)

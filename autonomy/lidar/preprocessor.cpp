@@ -59,13 +59,20 @@ std::vector<Offset> neighbourhood(const PreprocessingConfig& c, int num_columns)
 void LidarPreprocessor::voxelFirst(const LidarScan& scan, const std::vector<int>& candidates,
                                    std::vector<int>& out) {
   // Open addressing over keys packed as 3 x 21 bits (+ 1 so that 0 marks an empty slot); the
-  // crop keeps every coordinate far inside the packable range.
+  // crop keeps every coordinate far inside the packable range. The table is sized for four times
+  // the last scan's voxels (a fifth of the candidates on the Ouster: a table for every candidate
+  // would be 2 MB, and each lookup a cache miss) and doubles when it fills to a half.
   std::size_t capacity = 1024;
-  while (capacity < 2 * candidates.size()) capacity *= 2;
+  while (capacity < 4 * voxel_count_hint_) capacity *= 2;
   voxel_table_.assign(capacity, 0);
-  const std::size_t mask = capacity - 1;
+  std::size_t mask = capacity - 1;
   const double inv = 1.0 / config_.voxel_m;
   constexpr std::int64_t kOffset = std::int64_t{1} << 20;
+  const auto slotOf = [&](std::uint64_t key) {
+    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+    while (voxel_table_[slot] != 0 && voxel_table_[slot] != key) slot = (slot + 1) & mask;
+    return slot;
+  };
   out.clear();
   for (int i : candidates) {
     const Vec3& p = scan.points[static_cast<std::size_t>(i)].xyz;
@@ -75,13 +82,21 @@ void LidarPreprocessor::voxelFirst(const LidarScan& scan, const std::vector<int>
                                    (std::int64_t{1} << 21) - 1));
     };
     const std::uint64_t key = ((cell(p.x()) << 42) | (cell(p.y()) << 21) | cell(p.z())) + 1;
-    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
-    while (voxel_table_[slot] != 0 && voxel_table_[slot] != key) slot = (slot + 1) & mask;
-    if (voxel_table_[slot] == 0) {
-      voxel_table_[slot] = key;
-      out.push_back(i);
+    const std::size_t slot = slotOf(key);
+    if (voxel_table_[slot] != 0) continue;  // not the first point of its voxel
+    voxel_table_[slot] = key;
+    out.push_back(i);
+    if (2 * out.size() > capacity) {  // rehash into twice the slots
+      std::vector<std::uint64_t> old(capacity * 2, 0);
+      old.swap(voxel_table_);
+      capacity *= 2;
+      mask = capacity - 1;
+      for (std::uint64_t k : old) {
+        if (k != 0) voxel_table_[slotOf(k)] = k;
+      }
     }
   }
+  voxel_count_hint_ = out.size();
 }
 
 PreprocessedScan LidarPreprocessor::process(const LidarScan& scan) {
@@ -92,9 +107,16 @@ PreprocessedScan LidarPreprocessor::process(const LidarScan& scan) {
   const int nb = scan.num_beams, nc = scan.num_columns;
   if (nb <= 0 || nc <= 0) return out;
 
-  // 1. Self-returns; the range image of what is left (index into scan.points, -1: no return).
+  // 1. Self-returns; the range image of what is left (index into scan.points, -1: no return),
+  // column-major like the scan's points so that filling it and reading a neighbourhood stay in
+  // cache; each pixel's point and range are copied beside it for the normals.
+  const auto pixelOf = [nb](int beam, int column) {
+    return static_cast<std::size_t>(column) * nb + beam;
+  };
   std::vector<int>& image = image_;
   image.assign(static_cast<std::size_t>(nb) * nc, -1);
+  pixel_xyz_.resize(image.size());
+  pixel_range_.resize(image.size());
   std::vector<double>& range = range_;
   range.resize(scan.points.size());
   std::vector<int>& valid = valid_;
@@ -103,9 +125,11 @@ PreprocessedScan LidarPreprocessor::process(const LidarScan& scan) {
     const LidarPoint& p = scan.points[i];
     const double rho = p.xyz.norm();
     if (!(rho >= config_.self_radius_m) || p.beam >= nb || p.column >= nc) continue;
-    int& pixel = image[static_cast<std::size_t>(p.beam) * nc + p.column];
-    if (pixel >= 0) continue;  // one return per pixel (the first)
-    pixel = i;
+    const std::size_t px = pixelOf(p.beam, p.column);
+    if (image[px] >= 0) continue;  // one return per pixel (the first)
+    image[px] = i;
+    pixel_xyz_[px] = p.xyz;
+    pixel_range_[px] = rho;
     range[i] = rho;
     valid.push_back(i);
   }
@@ -141,11 +165,11 @@ PreprocessedScan LidarPreprocessor::process(const LidarScan& scan) {
       if (b < 0 || b >= nb) continue;
       int c = q.column + o.column;
       c = c < 0 ? c + nc : (c >= nc ? c - nc : c);
-      const int j = image[static_cast<std::size_t>(b) * nc + c];
-      if (j < 0) continue;
-      const double r = range[j];
+      const std::size_t px = pixelOf(b, c);
+      if (image[px] < 0) continue;
+      const double r = pixel_range_[px];
       if (!(r > rq * o.lo && r < rq * o.hi)) continue;
-      const Vec3 d = scan.points[j].xyz - q.xyz;  // centred on the query: well conditioned
+      const Vec3 d = pixel_xyz_[px] - q.xyz;  // centred on the query: well conditioned
       sum += d;
       outer.noalias() += d * d.transpose();
       ++n;

@@ -84,10 +84,13 @@ class LidarPreprocessor {
 
   PreprocessingConfig config_;
   // Reused per scan (their memory stays mapped: fresh buffers of this size cost page faults).
-  std::vector<int> image_;  // beam * columns + column -> point index, -1 for none
-  std::vector<double> range_;
+  std::vector<int> image_;           // column * beams + beam -> point index, -1 for none
+  std::vector<Vec3> pixel_xyz_;      // per pixel of image_: its point
+  std::vector<double> pixel_range_;  // and its range
+  std::vector<double> range_;        // per scan point
   std::vector<int> valid_, cropped_, voxel_;
   std::vector<std::uint64_t> voxel_table_;  // open addressing of packed voxel keys
+  std::size_t voxel_count_hint_ = 0;        // voxels of the last scan
   std::vector<int> candidates_;
   std::vector<Vec3> normals_;
   std::vector<double> scores_;

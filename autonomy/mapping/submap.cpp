@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace rtr::mapping {
@@ -23,7 +24,9 @@ struct Cell {
   auto operator<=>(const Cell&) const = default;
 };
 
-std::int32_t toCell(double v) { return static_cast<std::int32_t>(std::lround(v / Submap::kResolutionM)); }
+std::int32_t toCell(double v) {
+  return static_cast<std::int32_t>(std::lround(v / Submap::kResolutionM));
+}
 double fromCell(std::int32_t c) { return c * Submap::kResolutionM; }
 
 void putU16(std::vector<std::uint8_t>& out, std::uint16_t v) {
@@ -75,7 +78,8 @@ std::vector<Cell> canonicalCells(std::span<const Vec2> points) {
   std::vector<Cell> cells;
   cells.reserve(points.size());
   for (const Vec2& p : points) {
-    if (!(std::abs(p.x()) <= Submap::kMaxAbsCoordinateM && std::abs(p.y()) <= Submap::kMaxAbsCoordinateM)) {
+    if (!(std::abs(p.x()) <= Submap::kMaxAbsCoordinateM &&
+          std::abs(p.y()) <= Submap::kMaxAbsCoordinateM)) {
       continue;  // also drops NaN
     }
     cells.push_back({toCell(p.x()), toCell(p.y())});
@@ -132,7 +136,8 @@ std::vector<std::uint8_t> encodeSubmapPoints(std::span<const Vec2> points) {
 
 std::vector<Vec2> decodeSubmapPoints(std::span<const std::uint8_t> blob) {
   if (blob.size() < kHeaderBytes) throw std::runtime_error("submap blob shorter than its header");
-  if (!std::equal(kMagic.begin(), kMagic.end(), blob.begin())) throw std::runtime_error("submap blob has a bad magic");
+  if (!std::equal(kMagic.begin(), kMagic.end(), blob.begin()))
+    throw std::runtime_error("submap blob has a bad magic");
   const std::uint16_t version = getU16(blob, 4);
   if (version != kBlobVersion) {
     throw std::runtime_error("submap blob format version " + std::to_string(version) +
@@ -142,7 +147,8 @@ std::vector<Vec2> decodeSubmapPoints(std::span<const std::uint8_t> blob) {
   const std::uint32_t count = getU32(blob, 8);
   const auto payload = blob.subspan(kHeaderBytes);
   if (crc32(payload) != getU32(blob, 12)) throw std::runtime_error("submap blob checksum mismatch");
-  if (count > payload.size()) throw std::runtime_error("submap blob point count exceeds its payload");
+  if (count > payload.size())
+    throw std::runtime_error("submap blob point count exceeds its payload");
   std::vector<Vec2> points;
   points.reserve(count);
   std::size_t at = 0;
@@ -157,10 +163,12 @@ std::vector<Vec2> decodeSubmapPoints(std::span<const std::uint8_t> blob) {
     x += getVarint(payload, at);
     const std::int32_t y = unzigzag(getVarint(payload, at));
     if (x < -max_cell || x > max_cell || std::abs(std::int64_t{y}) > max_cell) {
-      throw std::runtime_error("submap blob point " + std::to_string(i) + " lies beyond +/-327.67 m");
+      throw std::runtime_error("submap blob point " + std::to_string(i) +
+                               " lies beyond +/-327.67 m");
     }
     if (i > 0 && x == prev_x && y <= prev_y) {
-      throw std::runtime_error("submap blob points are not sorted (point " + std::to_string(i) + ")");
+      throw std::runtime_error("submap blob points are not sorted (point " + std::to_string(i) +
+                               ")");
     }
     prev_x = x;
     prev_y = y;
@@ -228,7 +236,11 @@ std::vector<LidarCell> canonicalLidarCells(std::span<const Vec3> points,
     const auto [nu, nv] = encodeNormal(n);
     cells.push_back({toCell(p.x()), toCell(p.y()), toCell(p.z()), nu, nv});
   }
-  std::stable_sort(cells.begin(), cells.end());
+  // Of points sharing a cell the lowest normal code stays, whatever the input order (a sliding
+  // map lists its voxels in its own order).
+  std::sort(cells.begin(), cells.end(), [](const LidarCell& a, const LidarCell& b) {
+    return std::tie(a.x, a.y, a.z, a.nu, a.nv) < std::tie(b.x, b.y, b.z, b.nu, b.nv);
+  });
   cells.erase(std::unique(cells.begin(), cells.end(),
                           [](const LidarCell& a, const LidarCell& b) { return a.sameCell(b); }),
               cells.end());

@@ -28,7 +28,7 @@ struct Submap {
   enum class Kind { kRadar, kLidar };
 
   SubmapId id = -1;
-  VertexId vertex_id = -1;   ///< The vertex whose frame the points are expressed in.
+  VertexId vertex_id = -1;  ///< The vertex whose frame the points are expressed in.
   Kind kind = Kind::kRadar;
   std::vector<Vec2> points;  ///< kRadar: in frame vertex_<vertex_id> (m); quantised and sorted.
   /// kLidar: points in frame vertex_<vertex_id> (m) on the 1 cm grid, sorted by (x, y, z), and
@@ -42,8 +42,8 @@ struct Submap {
   /// duplicates, and sorts: the canonical form every Submap holds.
   static Submap fromPoints(SubmapId id, VertexId vertex_id, std::span<const Vec2> points_vertex);
   /// The canonical LiDAR submap of points and normals (vertex frame): quantised, points beyond
-  /// kMaxAbsCoordinateM (or with a zero or non-finite normal) dropped, sorted, the first of
-  /// points sharing a cell kept.
+  /// kMaxAbsCoordinateM (or with a zero or non-finite normal) dropped, sorted, of points sharing
+  /// a cell the one whose quantised normal is least kept: the same submap for any input order.
   static Submap fromLidarPoints(SubmapId id, VertexId vertex_id,
                                 std::span<const Vec3> points_vertex,
                                 std::span<const Vec3> normals_vertex);

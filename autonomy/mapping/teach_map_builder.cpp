@@ -1,8 +1,9 @@
 #include "autonomy/mapping/teach_map_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <algorithm>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -26,21 +27,27 @@ void TeachMapConfig::validate() const {
   checkConfig(submap_max_points >= 0, "submap_max_points", "must be >= 0 (0 keeps every cell)");
   checkConfig(lidar_submap_max_points >= 0, "lidar_submap_max_points",
               "must be >= 0 (0 keeps every point)");
-  checkConfig(edge_translation_sigma_fraction >= 0.0, "edge_translation_sigma_fraction", "must be >= 0");
-  checkConfig(edge_translation_sigma_floor_m > 0.0, "edge_translation_sigma_floor_m", "must be > 0");
-  checkConfig(edge_rotation_sigma_rad_per_m >= 0.0, "edge_rotation_sigma_rad_per_m", "must be >= 0");
+  checkConfig(edge_translation_sigma_fraction >= 0.0, "edge_translation_sigma_fraction",
+              "must be >= 0");
+  checkConfig(edge_translation_sigma_floor_m > 0.0, "edge_translation_sigma_floor_m",
+              "must be > 0");
+  checkConfig(edge_rotation_sigma_rad_per_m >= 0.0, "edge_rotation_sigma_rad_per_m",
+              "must be >= 0");
   checkConfig(edge_rotation_sigma_floor_rad > 0.0, "edge_rotation_sigma_floor_rad", "must be > 0");
 }
 
-TeachMapBuilder::TeachMapBuilder(const TeachMapConfig& config, MapMetadata metadata) : config_(config) {
+TeachMapBuilder::TeachMapBuilder(const TeachMapConfig& config, MapMetadata metadata)
+    : config_(config) {
   config_.validate();
   map_.metadata = std::move(metadata);
 }
 
 Mat6 TeachMapBuilder::modelCovariance(const SE3& T_from_to) const {
   const double d = T_from_to.translation().norm();
-  const double st = config_.edge_translation_sigma_floor_m + config_.edge_translation_sigma_fraction * d;
-  const double sr = config_.edge_rotation_sigma_floor_rad + config_.edge_rotation_sigma_rad_per_m * d;
+  const double st =
+      config_.edge_translation_sigma_floor_m + config_.edge_translation_sigma_fraction * d;
+  const double sr =
+      config_.edge_rotation_sigma_floor_rad + config_.edge_rotation_sigma_rad_per_m * d;
   Vec6 var;
   var << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
   return var.asDiagonal();
@@ -82,7 +89,8 @@ SubmapId TeachMapBuilder::makeSubmap(VertexId vertex, const SE3& T_world_vertex,
         }
         const auto cx = static_cast<std::int64_t>(std::floor(q.x() * inv));
         const auto cy = static_cast<std::int64_t>(std::floor(q.y() * inv));
-        const std::uint64_t key = (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+        const std::uint64_t key =
+            (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
         const auto [it, fresh] = index.try_emplace(key, kept.size());
         if (fresh) {
           kept.push_back({q, 1, k, q.squaredNorm()});
@@ -128,8 +136,12 @@ SubmapId TeachMapBuilder::makeLidarSubmap(VertexId vertex, const SE3& T_world_ve
   }
   const auto cap = static_cast<std::size_t>(config_.lidar_submap_max_points);
   if (cap > 0 && kept.size() > cap) {
-    std::stable_sort(kept.begin(), kept.end(),
-                     [](const Kept& a, const Kept& b) { return a.range2 < b.range2; });
+    // Nearest first; equally near points by position, so the cut does not depend on the order
+    // of the sliding map's voxels.
+    std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
+      return std::tie(a.range2, a.p.x(), a.p.y(), a.p.z()) <
+             std::tie(b.range2, b.p.x(), b.p.y(), b.p.z());
+    });
     kept.resize(cap);
   }
   std::vector<Vec3> points, normals;
@@ -158,12 +170,14 @@ TeachUpdate TeachMapBuilder::add(const OdometryFrame& frame) {
     }
   }
   last_T_world_robot_ = frame.T_world_robot;
-  if (config_.submap_source == TeachMapConfig::SubmapSource::kRecentScans && !frame.scan_points_robot.empty()) {
+  if (config_.submap_source == TeachMapConfig::SubmapSource::kRecentScans &&
+      !frame.scan_points_robot.empty()) {
     std::vector<Vec3> world;
     world.reserve(frame.scan_points_robot.size());
     for (const Vec3& p : frame.scan_points_robot) world.push_back(frame.T_world_robot * p);
     recent_scans_world_.push_front(std::move(world));
-    while (static_cast<int>(recent_scans_world_.size()) > config_.submap_scans) recent_scans_world_.pop_back();
+    while (static_cast<int>(recent_scans_world_.size()) > config_.submap_scans)
+      recent_scans_world_.pop_back();
   }
   if (graph.numVertices() > 0) {
     const Vertex& last = graph.vertices().back();

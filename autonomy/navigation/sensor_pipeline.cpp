@@ -91,8 +91,8 @@ class LidarPipeline final : public SensorPipeline {
                                   const odometry::IcpGyroOdometry& odometry) const override {
     // The payload: the sliding map's points and normals (its voxels hold each surface where the
     // scans of the last two seconds saw it, placed by the point-to-plane odometry).
-    const std::vector<Vec3> map_points = odometry.map().points();
-    const std::vector<Vec3> map_normals = odometry.map().normals();
+    const std::vector<Vec3> map_points = odometry.planeMap()->points();
+    const std::vector<Vec3> map_normals = odometry.planeMap()->normals();
     mapping::OdometryFrame frame;
     frame.stamp = solution.job.stamp;
     frame.T_world_robot = odo.T_world_robot;

@@ -175,12 +175,50 @@ struct PoseBlock {
   }
 };
 
+// One scan point's last pairing search: where the point was (world frame), what it found and a
+// lower bound on the distance from there to every other map point (NearestGrid::nearest's
+// others_m). Once the point has moved by m, every other map point is still at least bound - m
+// away (triangle inequality): while the neighbour found is nearer than that, the search would
+// return it again, so it is kept without a search. Later Gauss-Newton steps move the points by
+// millimetres to centimetres, while the map's voxels are decimetres apart.
+struct LastPairing {
+  Vec3 query = Vec3::Zero();
+  int index = -1;          // -1: none within the pairing distance
+  double others_m = -1.0;  // < 0: not searched yet
+};
+
+// The closest map point within max_distance, as map.nearest() gives it.
+template <class Map>
+std::optional<KdTree<3>::Neighbour> pairPoint(const Map& map, const Vec3& q, double max_distance,
+                                              LastPairing& last) {
+  // Covers the rounding of the distances compared (their errors are about 1e-12 m).
+  constexpr double kMarginM = 1e-6;
+  if (last.others_m >= 0.0) {
+    const double moved = (q - last.query).norm() + kMarginM;
+    if (last.index >= 0) {
+      // The distance exactly as the grid computes it: the same squared distance as a search.
+      const double d2 = (map.point(last.index) - q).squaredNorm();
+      if (std::sqrt(d2) + moved < last.others_m) {
+        if (d2 <= max_distance * max_distance) return KdTree<3>::Neighbour{last.index, d2};
+        return std::nullopt;  // every other point is farther still
+      }
+    } else if (last.others_m - moved > max_distance) {
+      return std::nullopt;
+    }
+  }
+  double others = 0.0;
+  const auto nn = map.nearest(q, max_distance, &others);
+  last = {q, nn ? nn->index : -1, others};
+  return nn;
+}
+
 // Eq. (9)-(10) point terms at the current estimate x (Cauchy IRLS weights).
 // A positive `planar_m` drops pairs farther than it from the map point's plane (|e| of a
 // point-to-plane residual).
-void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const TrajectoryState& x,
+template <class Map>
+void addPointTerms(const std::vector<IcpPoint>& points, const Map& map, const TrajectoryState& x,
                    const TrajectoryState* previous, const IcpConfig& cfg, double pairing_m,
-                   double planar_m, Linearization& lin) {
+                   double planar_m, std::vector<LastPairing>& pairings, Linearization& lin) {
   const CauchyLoss loss(cfg.cauchy_k);
   const double inv_s2 = 1.0 / (cfg.point_sigma_m * cfg.point_sigma_m);
   const ScanTrajectory trajectory(x, previous);
@@ -191,7 +229,8 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
   bool have_pose = false;
   PoseBlock block;
   Eigen::Matrix<double, 3, 6> Je;
-  for (const IcpPoint& pt : points) {
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const IcpPoint& pt = points[j];
     if (!have_pose || pt.stamp != pose_stamp) {  // points of one azimuth share their pose
       if (have_pose) block.flush(pose, H, g);
       pose = trajectory.poseAt(pt.stamp);
@@ -199,7 +238,7 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
       have_pose = true;
     }
     const Vec3 p_world = pose.T_world_robot * pt.p_robot;
-    const auto nn = map.nearest(p_world, pairing_m);
+    const auto nn = pairPoint(map, p_world, pairing_m, pairings[j]);
     if (!nn) continue;
     const Mat3& P = map.projection(nn->index);
     const Vec3 e = P * pointError(map.point(nn->index), pt.p_robot, pose.T_world_robot, &Je);
@@ -219,11 +258,13 @@ void addPointTerms(const std::vector<IcpPoint>& points, const IcpMap& map, const
 }
 
 // Eq. (10)-(11) terms at the current estimate (x, b).
-Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
+template <class Map>
+Linearization linearize(const std::vector<IcpPoint>& points, const Map& map,
                         const TrajectoryState& x, double b, const IcpPriors& priors,
-                        const IcpConfig& cfg, double pairing_m, double planar_m) {
+                        const IcpConfig& cfg, double pairing_m, double planar_m,
+                        std::vector<LastPairing>& pairings) {
   Linearization lin;
-  addPointTerms(points, map, x, priors.previous, cfg, pairing_m, planar_m, lin);
+  addPointTerms(points, map, x, priors.previous, cfg, pairing_m, planar_m, pairings, lin);
   auto H = lin.H.topLeftCorner<12, 12>();
   auto g = lin.g.head<12>();
   if (priors.pose) {
@@ -276,16 +317,9 @@ Linearization linearize(const std::vector<IcpPoint>& points, const IcpMap& map,
   return lin;
 }
 
-}  // namespace
-
-IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,
-                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
-  return solveIcp(points, IcpMap(map_world, cfg.line_radius_m, cfg.line_eigen_ratio), guess, priors,
-                  cfg);
-}
-
-IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
-                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
+template <class Map>
+IcpResult solve(const std::vector<IcpPoint>& points, const Map& map, const TrajectoryState& guess,
+                const IcpPriors& priors, const IcpConfig& cfg) {
   IcpResult result;
   result.state = guess;
   TrajectoryState x = guess;
@@ -315,6 +349,7 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
   bool refined_started = cfg.initial_iterations == 0;
   int refined = 0;
   const bool planar_gate = map.pointToPlane();
+  std::vector<LastPairing> pairings(points.size());
   for (int it = 0; refined < cfg.max_iterations; ++it) {
     const bool initial = initial_left > 0;
     if (!initial && !refined_started) {
@@ -329,7 +364,7 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
         planar = cfg.initial_planar_m;
       }
     }
-    const Linearization lin = linearize(points, map, x, b, priors, cfg, pairing, planar);
+    const Linearization lin = linearize(points, map, x, b, priors, cfg, pairing, planar, pairings);
     result.iterations = it + 1;
     result.matched = lin.matched;
     result.cost = lin.cost;
@@ -387,6 +422,24 @@ IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
   result.state = x;
   result.gyro_bias_radps = b;
   return result;
+}
+
+}  // namespace
+
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
+  return solveIcp(points, IcpMap(map_world, cfg.line_radius_m, cfg.line_eigen_ratio), guess, priors,
+                  cfg);
+}
+
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
+  return solve(points, map, guess, priors, cfg);
+}
+
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const PlaneVoxelMap& map,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& cfg) {
+  return solve(points, map, guess, priors, cfg);
 }
 
 }  // namespace rtr::odometry

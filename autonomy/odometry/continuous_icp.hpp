@@ -33,9 +33,10 @@
 #include <optional>
 #include <vector>
 
-#include "autonomy/common/pairing_schedule.hpp"
 #include "autonomy/common/kdtree.hpp"
 #include "autonomy/common/nearest_grid.hpp"
+#include "autonomy/common/pairing_schedule.hpp"
+#include "autonomy/odometry/plane_voxel_map.hpp"
 #include "autonomy/odometry/voxel_map.hpp"
 #include "autonomy/odometry/wnoa_trajectory.hpp"
 
@@ -189,8 +190,10 @@ class IcpMap {
   const Vec3& point(int index) const { return points_[static_cast<std::size_t>(index)]; }
   /// The closest map point within `max_distance` (m): KdTree<3>::nearest's result by a grid
   /// (NearestGrid3), faster for the ICP's pairing queries.
-  std::optional<KdTree<3>::Neighbour> nearest(const Vec3& p, double max_distance) const {
-    return grid_.nearest(p, max_distance);
+  /// `others_m`: NearestGrid's bound on the distance to every other point.
+  std::optional<KdTree<3>::Neighbour> nearest(const Vec3& p, double max_distance,
+                                              double* others_m = nullptr) const {
+    return grid_.nearest(p, max_distance, others_m);
   }
   /// Cell side of the pairing grid (m): about the final pairing distance; it changes only the
   /// speed, never a pairing.
@@ -220,6 +223,9 @@ class IcpMap {
 
 /// Registers `points` against `map` (world frame) starting from `guess` (its stamp is t_i).
 IcpResult solveIcp(const std::vector<IcpPoint>& points, const IcpMap& map,
+                   const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& config);
+/// The same against the LiDAR odometry's sliding map, which is its own point-to-plane map.
+IcpResult solveIcp(const std::vector<IcpPoint>& points, const PlaneVoxelMap& map,
                    const TrajectoryState& guess, const IcpPriors& priors, const IcpConfig& config);
 /// The same against bare points with config.line_radius_m (a convenience for tests and tools).
 IcpResult solveIcp(const std::vector<IcpPoint>& points, const std::vector<Vec3>& map_world,

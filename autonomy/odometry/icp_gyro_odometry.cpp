@@ -49,7 +49,9 @@ const char* toString(OdometryStatus status) {
 IcpGyroOdometry::IcpGyroOdometry(const OdometryConfig& config)
     : config_((config.validate(), config)),
       map_(config.map_voxel_m, config.map_lifetime_scans),
-      bias_variance_(config.gyro_bias_sigma_radps * config.gyro_bias_sigma_radps) {}
+      bias_variance_(config.gyro_bias_sigma_radps * config.gyro_bias_sigma_radps) {
+  if (config_.point_to_plane) plane_map_.emplace(config.map_voxel_m, config.map_lifetime_scans);
+}
 
 double IcpGyroOdometry::correctedRate(const GyroSample& sample) const {
   return robotYawRate(sample, config_.C_robot_gyro) - bias_;
@@ -196,8 +198,8 @@ ScanJob IcpGyroOdometry::prepareScan(const PointCloud& cloud, Time scan_stamp,
 }
 
 std::shared_ptr<const IcpMap> IcpGyroOdometry::buildIcpMap() const {
+  if (plane_map_) return nullptr;  // the sliding map is its own ICP map
   // A voxel of the first scans cannot have been observed more often than the map has scans.
-  if (config_.point_to_plane) return std::make_shared<const IcpMap>(map_.points(), map_.normals());
   const double persistence =
       std::min(config_.icp.persistence_points, static_cast<double>(scan_index_));
   return std::make_shared<const IcpMap>(map_.points(), config_.icp.line_radius_m,
@@ -258,14 +260,18 @@ ScanSolution IcpGyroOdometry::solveScan(ScanJob job) const {
     out.result.status = enough ? OdometryStatus::kInitialized : OdometryStatus::kTooFewPoints;
   } else if (!enough) {
     out.result.status = OdometryStatus::kTooFewPoints;
-  } else if (map_.empty()) {
+  } else if (plane_map_ ? plane_map_->empty() : map_.empty()) {
     // Every voxel expired (a run of rejected scans): restart the map at the prior.
     out.result.status = OdometryStatus::kInitialized;
   } else {
     job.priors.previous = &job.previous;
     out.result.gyro_used = job.priors.gyro_dpsi_rad.has_value();
-    const std::shared_ptr<const IcpMap> icp_map = job.map ? job.map : buildIcpMap();
-    out.icp = solveIcp(points, *icp_map, job.guess, job.priors, config_.icp);
+    if (plane_map_) {
+      out.icp = solveIcp(points, *plane_map_, job.guess, job.priors, config_.icp);
+    } else {
+      const std::shared_ptr<const IcpMap> icp_map = job.map ? job.map : buildIcpMap();
+      out.icp = solveIcp(points, *icp_map, job.guess, job.priors, config_.icp);
+    }
     out.result.iterations = out.icp->iterations;
     out.result.matched_ratio = out.icp->matched_ratio;
     out.result.cost = out.icp->cost;
@@ -301,7 +307,7 @@ OdometryResult IcpGyroOdometry::applyScan(const ScanSolution& s) {
     std::vector<Vec3> world;
     world.reserve(s.points.size());
     ScanPoses poses(estimate, previous);
-    if (config_.point_to_plane) {
+    if (plane_map_) {
       std::vector<Vec3> normals_world;
       normals_world.reserve(s.points.size());
       for (std::size_t i = 0; i < s.points.size(); ++i) {
@@ -309,14 +315,18 @@ OdometryResult IcpGyroOdometry::applyScan(const ScanSolution& s) {
         world.push_back(T * s.points[i].p_robot);
         normals_world.push_back(T.rotation().matrix() * s.normals[i]);
       }
-      map_.insert(world, scan_index_, &normals_world);
+      plane_map_->insert(world, normals_world, scan_index_);
     } else {
       for (const IcpPoint& p : s.points) world.push_back(poses.T_world_robot(p.stamp) * p.p_robot);
       map_.insert(world, scan_index_);
     }
   }
   if (!job.first || result.accepted()) {
-    map_.prune(scan_index_);
+    if (plane_map_) {
+      plane_map_->prune(scan_index_);
+    } else {
+      map_.prune(scan_index_);
+    }
     ++scan_index_;
   }
   if (job.first && !result.accepted()) {
@@ -333,7 +343,7 @@ OdometryResult IcpGyroOdometry::applyScan(const ScanSolution& s) {
 
   result.T_world_robot = estimate.T_world_robot;
   result.velocity = estimate.w_robot;
-  result.map_points = static_cast<int>(map_.size());
+  result.map_points = static_cast<int>(plane_map_ ? plane_map_->size() : map_.size());
   result.gyro_bias_radps = bias_;
   return result;
 }

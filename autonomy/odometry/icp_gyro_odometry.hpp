@@ -24,6 +24,7 @@
 #include "autonomy/common/messages.hpp"
 #include "autonomy/common/serialize.hpp"
 #include "autonomy/odometry/continuous_icp.hpp"
+#include "autonomy/odometry/plane_voxel_map.hpp"
 #include "autonomy/odometry/voxel_map.hpp"
 
 namespace rtr::odometry {
@@ -143,7 +144,8 @@ struct ScanJob {
   TrajectoryState guess;
   IcpPriors priors;  ///< gyro and bias terms; `previous` is set by solveScan()
   /// The map to register against, from buildIcpMap() after the last applyScan(); null:
-  /// solveScan() builds it (the same map either way).
+  /// solveScan() builds it (the same map either way). Unused with point_to_plane: the LiDAR's
+  /// sliding map is kept ready as its own ICP map.
   std::shared_ptr<const IcpMap> map;
 };
 
@@ -176,9 +178,10 @@ class IcpGyroOdometry {
                       const std::vector<Vec3>& normals_sensor = {}) const;
   ScanSolution solveScan(ScanJob job) const;
   /// The ICP map of the next scan (the pairing grid and voxel moments of the sliding map as the
-  /// last applyScan() left it), for ScanJob::map. Reads what solveScan() reads, so it may run on
-  /// another thread until the next applyScan(): the Navigator builds it on its background thread
-  /// while the commands go on, which takes it off the path from a scan's arrival to its result.
+  /// last applyScan() left it), for ScanJob::map; null with point_to_plane (nothing to build).
+  /// Reads what solveScan() reads, so it may run on another thread until the next applyScan(): the
+  /// Navigator builds it on its background thread while the commands go on, which takes it off the
+  /// path from a scan's arrival to its result.
   std::shared_ptr<const IcpMap> buildIcpMap() const;
   /// Installs the scan's state, updates the map and re-applies the gyro samples received since
   /// the scan's stamp on top of the new state.
@@ -195,7 +198,10 @@ class IcpGyroOdometry {
   /// Newest state (the last scan's, or extrapolated from it by the gyro).
   const TrajectoryState& latestState() const { return chain_.back(); }
   bool initialized() const { return !chain_.empty(); }
+  /// The radar's sliding map (empty with point_to_plane).
   const VoxelMap& map() const { return map_; }
+  /// The LiDAR's sliding map (point_to_plane only, else null).
+  const PlaneVoxelMap* planeMap() const { return plane_map_ ? &*plane_map_ : nullptr; }
   const OdometryConfig& config() const { return config_; }
   /// The gyro yaw-rate bias estimate (rad/s) and its variance.
   double gyroBias() const { return bias_; }
@@ -213,6 +219,7 @@ class IcpGyroOdometry {
 
   OdometryConfig config_;
   VoxelMap map_;
+  std::optional<PlaneVoxelMap> plane_map_;  // point_to_plane: the sliding map instead of map_
   std::int64_t scan_index_ = 0;
   std::deque<GyroSample> gyro_;
   std::vector<TrajectoryState> scan_history_;  // the last two scan states

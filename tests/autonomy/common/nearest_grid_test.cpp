@@ -81,7 +81,7 @@ TEST(NearestGrid2, MatchesBruteForceAndTheKdTreeOnClusteredPoints) {
 }
 
 // 3-D points thin in z (the odometry's sliding map): the plane grid bounds the distance from
-// below, so the 3-D nearest point is still found exactly.
+// below, so the 3-D nearest point is still found exactly; others_m is a true lower bound.
 TEST(NearestGrid3, MatchesBruteForceAndTheKdTreeOnPointsSpreadInHeight) {
   Rng rng = makeRng(4, "test/nearest_grid3");
   std::vector<Eigen::Vector3d> pts;
@@ -98,9 +98,18 @@ TEST(NearestGrid3, MatchesBruteForceAndTheKdTreeOnPointsSpreadInHeight) {
                                                                            rng.normal(0.0, 1.0)))
             : Eigen::Vector3d(rng.uniform(-65, 65), rng.uniform(-65, 65), rng.uniform(-3, 3));
     const double max_distance = rng.uniform(0.2, 5.0);
-    const auto got = grid.nearest(q, max_distance);
+    double others = -1.0;
+    const auto got = grid.nearest(q, max_distance, &others);
     const auto expected = tree.nearest(q, max_distance);
     ASSERT_EQ(got.has_value(), expected.has_value()) << n;
+    // others_m bounds the distance to every point but the one returned.
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+      if (got && i == got->index) continue;
+      ASSERT_GE((pts[i] - q).norm(), others - 1e-9) << "query " << n << " point " << i;
+    }
+    if (got) {
+      EXPECT_GT(others, std::sqrt(got->squared_distance) - 1e-9);
+    }
     if (!got) continue;
     ++found;
     EXPECT_EQ(got->index, expected->index) << n;
