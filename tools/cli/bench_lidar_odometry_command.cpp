@@ -25,6 +25,7 @@
 #include "tools/cli/boreas_sequence.hpp"
 #include "tools/cli/command.hpp"
 #include "tools/cli/sequence_playback.hpp"
+#include "tools/eval/slalom.hpp"
 #include "tools/eval/synthetic_lidar.hpp"
 
 namespace rtr::cli {
@@ -61,21 +62,9 @@ LidarSequence syntheticSequence(int num_scans, int columns) {
   seq.source = "synthetic";
   const eval::LidarWorld world = eval::makeLidarYard();
   seq.T_robot_lidar = SE3(SO3(), Vec3(0.0, 0.0, 1.0));
-  // Slalom along the lane: 1 m/s, yaw rate 0.2 sin(0.5 t), exact integration on a 1 ms grid.
-  const double dt = 1e-3;
-  const int steps = static_cast<int>((num_scans + 2) * 0.1 / dt);
-  std::vector<SE3> poses{SE3::fromXyYaw(-14.0, 0.0, 0.0)};
-  auto rate = [](double t) { return 0.2 * std::sin(0.5 * t); };
-  for (int k = 0; k < steps; ++k) {
-    Vec6 w;
-    w << 1.0, 0, 0, 0, 0, rate((k + 0.5) * dt);
-    poses.push_back(poses.back() * SE3::exp(dt * w));
-  }
-  auto truth = [&](Time t) {
-    const double s = std::clamp(t.seconds() / dt, 0.0, steps - 1e-9);
-    const int k = static_cast<int>(s);
-    return SE3::interpolate(poses[k], poses[k + 1], s - k);
-  };
+  // Slalom along the lane: 1 m/s, yaw rate 0.2 sin(0.5 t).
+  const eval::Slalom slalom(SE3::fromXyYaw(-14.0, 0.0, 0.0), 1.0, 0.2, 0.5, (num_scans + 2) * 0.1);
+  auto truth = [&](Time t) { return slalom.pose(t); };
   eval::LidarSpec spec;
   spec.columns = columns;
   for (int i = 0; i < num_scans; ++i) {
@@ -84,7 +73,7 @@ LidarSequence syntheticSequence(int num_scans, int columns) {
         spec));
   }
   for (Time t{}; t <= Time::fromMillis(100 * num_scans); t += Time::fromMillis(10)) {
-    seq.gyro.push_back({t, Vec3(0, 0, rate(t.seconds()))});
+    seq.gyro.push_back({t, Vec3(0, 0, slalom.yawRate(t.seconds()))});
   }
   seq.T_first_last_true = truth(seq.scans.front().stamp).inverse() * truth(seq.scans.back().stamp);
   seq.distance_m = 0.1 * (num_scans - 1);

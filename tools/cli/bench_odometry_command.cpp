@@ -17,6 +17,7 @@
 #include "autonomy/radar/point_extractor.hpp"
 #include "tools/cli/command.hpp"
 #include "tools/cli/detector_option.hpp"
+#include "tools/eval/slalom.hpp"
 #include "tools/eval/synthetic_scene.hpp"
 
 namespace rtr::cli {
@@ -65,21 +66,10 @@ class BenchOdometryCommand : public Command {
   int run() override {
     const eval::SyntheticScene scene = eval::makeYardScene(seed_, 40.0, posts_, walls_);
     const SE3 T_robot_radar(SO3(), Vec3(0.0, 0.0, 1.2));
-    // Slalom: 1 m/s, yaw rate 0.3 sin(0.4 t), exact integration on a 1 ms grid.
-    const double dt = 1e-3;
-    const int steps = static_cast<int>((scans_ + 2) * 0.25 / dt);
-    std::vector<SE3> poses{SE3::fromXyYaw(-20.0, -10.0, 0.3)};
-    auto rate = [](double t) { return 0.3 * std::sin(0.4 * t); };
-    for (int k = 0; k < steps; ++k) {
-      Vec6 w;
-      w << 1.0, 0, 0, 0, 0, rate((k + 0.5) * dt);
-      poses.push_back(poses.back() * SE3::exp(dt * w));
-    }
-    auto truth = [&](Time t) {
-      const double s = std::clamp(t.seconds() / dt, 0.0, steps - 1e-9);
-      const int k = static_cast<int>(s);
-      return SE3::interpolate(poses[k], poses[k + 1], s - k);
-    };
+    // Slalom: 1 m/s, yaw rate 0.3 sin(0.4 t).
+    const eval::Slalom slalom(SE3::fromXyYaw(-20.0, -10.0, 0.3), 1.0, 0.3, 0.4,
+                              (scans_ + 2) * 0.25);
+    auto truth = [&](Time t) { return slalom.pose(t); };
     eval::ScanSpec spec;
     Rng rng = makeRng(seed_, "bench/odometry_scans");
     for (int k = 0; k < rings_; ++k) spec.ring_ranges_m.push_back(rng.uniform(5.0, 60.0));
@@ -109,7 +99,7 @@ class BenchOdometryCommand : public Command {
       const RadarScan& scan = scans[i];
       for (const Time end = Time::fromMillis(250 * (i + 1)); next_gyro <= end;
            next_gyro += Time::fromMillis(10)) {
-        odo.onGyro({next_gyro, Vec3(0, 0, rate(next_gyro.seconds()))});
+        odo.onGyro({next_gyro, Vec3(0, 0, slalom.yawRate(next_gyro.seconds()))});
       }
       auto t0 = Clock::now();
       double s = 0.0;
